@@ -1,0 +1,1 @@
+# Cockpit / image-generator bridge (cockpit.md); built in its own issue.

@@ -1,0 +1,6 @@
+# pilcfd_common: what every component may use and that knows nothing of DDS,
+# MPI or Asio: strict TOML configuration access and unit conversions.
+add_library(pilcfd_common STATIC src/config.cpp)
+add_library(pilcfd::common ALIAS pilcfd_common)
+target_include_directories(pilcfd_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pilcfd_common PRIVATE tomlplusplus::tomlplusplus pilcfd_warnings)
