@@ -1,0 +1,85 @@
+#pragma once
+// The generated message types under C++ names, and the facts about each topic
+// (name, QoS profile, type descriptor, validation) in one table: TopicTraits.
+
+#include <dds/dds.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aircraft_state.h"
+#include "flow_samples.h"
+#include "header.h"
+#include "pilot_input.h"
+#include "rotor_sources.h"
+#include "sim_command.h"
+#include "telemetry.h"
+#include "pilcfd/net/qos.hpp"
+
+namespace pilcfd::msg {
+
+using Header = pilcfd_msg_Header;
+using PilotInput = pilcfd_msg_PilotInput;
+using AircraftState = pilcfd_msg_AircraftState;
+using SourcePoint = pilcfd_msg_SourcePoint;
+using RotorSources = pilcfd_msg_RotorSources;
+using FlowSamples = pilcfd_msg_FlowSamples;
+using Telemetry = pilcfd_msg_Telemetry;
+using Counter = pilcfd_msg_Counter;
+using SimCommand = pilcfd_msg_SimCommand;
+using Vec3f = pilcfd_msg_Vec3f;
+
+}  // namespace pilcfd::msg
+
+namespace pilcfd::net {
+
+// Facts about one topic. A specialisation exists for each message type; a
+// Topic, Writer or Reader of any other type does not compile.
+template <class T>
+struct TopicTraits;
+
+// Validation returns nullopt for an acceptable sample, or the reason it is
+// refused (a field that must be finite is not, a value out of its range).
+std::optional<std::string> validate(const msg::PilotInput& s);
+std::optional<std::string> validate(const msg::AircraftState& s);
+std::optional<std::string> validate(const msg::RotorSources& s);
+std::optional<std::string> validate(const msg::FlowSamples& s);
+std::optional<std::string> validate(const msg::Telemetry& s);
+std::optional<std::string> validate(const msg::SimCommand& s);
+
+#define PILCFD_TOPIC(Type, Name, Profile)                                                  \
+  template <>                                                                              \
+  struct TopicTraits<msg::Type> {                                                          \
+    static constexpr const char* name = Name;                                              \
+    static constexpr QosProfile profile = QosProfile::Profile;                             \
+    static const dds_topic_descriptor_t* descriptor() { return &pilcfd_msg_##Type##_desc; } \
+  };
+
+PILCFD_TOPIC(PilotInput, "pilcfd_PilotInput", StateStream)
+PILCFD_TOPIC(AircraftState, "pilcfd_AircraftState", StateStream)
+PILCFD_TOPIC(RotorSources, "pilcfd_RotorSources", LargeExchange)
+PILCFD_TOPIC(FlowSamples, "pilcfd_FlowSamples", LargeExchange)
+PILCFD_TOPIC(Telemetry, "pilcfd_Telemetry", Telemetry)
+PILCFD_TOPIC(SimCommand, "pilcfd_SimCommand", Command)
+#undef PILCFD_TOPIC
+
+// Points a generated sequence at a vector's storage, without copying, for
+// writing (the writer serialises; the vector must outlive the write call).
+template <class Seq, class Elem>
+void view_sequence(Seq& seq, std::vector<Elem>& data) {
+  seq._buffer = data.data();
+  seq._length = static_cast<uint32_t>(data.size());
+  seq._maximum = static_cast<uint32_t>(data.size());
+  seq._release = false;
+}
+
+// Copies a bounded string into a generated char array, truncating to fit.
+template <std::size_t N>
+void set_string(char (&dst)[N], const std::string& src) {
+  std::size_t n = src.size() < N - 1 ? src.size() : N - 1;
+  src.copy(dst, n);
+  dst[n] = '\0';
+}
+
+}  // namespace pilcfd::net

@@ -1,0 +1,61 @@
+#pragma once
+// QoS profiles by name: every reader and writer in pilcfd is created from one
+// of these; nothing relies on Cyclone's defaults.
+//
+// - StateStream: AircraftState, PilotInput. Newest value wins: best-effort
+//   would do on one host, but reliable keep-last 1 costs nothing at 100 Hz and
+//   survives a lossy lab network. A deadline of 5 periods lets readers notice
+//   a stopped stream through the requested-deadline-missed status.
+// - LargeExchange: RotorSources, FlowSamples. About 250 kB a sample; best
+//   effort loses about half of them when fragmented, so reliable. Keep-last
+//   with a small depth bounds memory; the coupling has at most two exchanges
+//   in flight (the pipelined one and the one being computed), so a depth of 4
+//   never drops a sample the peer has not consumed.
+// - Command: SimCommand. Reliable, transient-local so a late joiner sees the
+//   last command (a process started after "pause" is paused).
+// - Telemetry: reliable keep-last 4, volatile; a monitor that misses one
+//   window loses nothing it cannot recompute from the next.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+extern "C" {
+struct dds_qos;
+}
+
+namespace pilcfd::net {
+
+enum class QosProfile { StateStream, LargeExchange, Command, Telemetry };
+
+// The plain description of a profile, testable without DDS.
+struct QosSpec {
+  bool reliable = true;
+  bool keep_all = false;
+  std::int32_t depth = 1;            // keep-last depth (ignored for keep-all)
+  bool transient_local = false;
+  std::chrono::nanoseconds max_blocking{std::chrono::milliseconds(100)};
+  std::optional<std::chrono::nanoseconds> deadline;  // none = infinite
+};
+
+std::string_view profile_name(QosProfile profile);
+QosSpec qos_spec(QosProfile profile);
+// Looks a profile up by its name ("state_stream", ...); nullopt if unknown.
+std::optional<QosProfile> profile_from_name(std::string_view name);
+
+// RAII dds_qos_t built from a QosSpec.
+class Qos {
+ public:
+  explicit Qos(const QosSpec& spec);
+  explicit Qos(QosProfile profile) : Qos(qos_spec(profile)) {}
+  ~Qos();
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  const dds_qos* get() const { return m_qos; }
+
+ private:
+  dds_qos* m_qos;
+};
+
+}  // namespace pilcfd::net

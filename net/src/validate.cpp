@@ -1,0 +1,146 @@
+// Sample validation: every floating-point field that must be finite is
+// checked, and bounded values against their documented range. A reader drops
+// and counts a sample that fails; a writer refuses to send one.
+#include <cmath>
+#include <cstring>
+
+#include "pilcfd/net/messages.hpp"
+
+namespace pilcfd::net {
+
+namespace {
+
+using Reason = std::optional<std::string>;
+
+Reason finite(double v, const char* field) {
+  if (!std::isfinite(v)) {
+    return std::string(field) + " is not finite";
+  }
+  return std::nullopt;
+}
+
+template <std::size_t N, class V>
+Reason finite_array(const V (&v)[N], const char* field) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!std::isfinite(v[i])) {
+      return std::string(field) + "[" + std::to_string(i) + "] is not finite";
+    }
+  }
+  return std::nullopt;
+}
+
+Reason finite(const msg::Vec3f& v, const char* field) {
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+    return std::string(field) + " is not finite";
+  }
+  return std::nullopt;
+}
+
+Reason in_range(double v, double lo, double hi, const char* field) {
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    return std::string(field) + " = " + std::to_string(v) + " outside [" + std::to_string(lo) +
+           ", " + std::to_string(hi) + "]";
+  }
+  return std::nullopt;
+}
+
+template <std::size_t N>
+Reason terminated(const char (&s)[N], const char* field) {
+  if (std::memchr(s, '\0', N) == nullptr) {
+    return std::string(field) + " is not a terminated string";
+  }
+  return std::nullopt;
+}
+
+// First reason among several checks, in order.
+template <class... R>
+Reason first(R... reasons) {
+  Reason out;
+  ((out = out ? out : reasons), ...);
+  return out;
+}
+
+}  // namespace
+
+Reason validate(const msg::PilotInput& s) {
+  return first(in_range(s.lateral, -1.0, 1.0, "lateral"),
+               in_range(s.longitudinal, -1.0, 1.0, "longitudinal"),
+               in_range(s.pedal, -1.0, 1.0, "pedal"), in_range(s.collective, 0.0, 1.0, "collective"),
+               in_range(static_cast<double>(s.mode_request), 0, pilcfd_msg_MODE_RESET, "mode_request"));
+}
+
+Reason validate(const msg::AircraftState& s) {
+  return first(finite_array(s.position_ned_m, "position_ned_m"), finite(s.latitude_deg, "latitude_deg"),
+               finite(s.longitude_deg, "longitude_deg"), finite(s.altitude_msl_m, "altitude_msl_m"),
+               finite(s.height_agl_m, "height_agl_m"),
+               finite_array(s.velocity_ned_mps, "velocity_ned_mps"),
+               finite_array(s.velocity_body_mps, "velocity_body_mps"),
+               finite_array(s.quaternion_body_to_ned, "quaternion_body_to_ned"),
+               finite_array(s.euler_rad, "euler_rad"), finite_array(s.body_rates_radps, "body_rates_radps"),
+               finite_array(s.acceleration_body_mps2, "acceleration_body_mps2"),
+               finite_array(s.controls_pct, "controls_pct"), finite(s.rotor_speed_radps, "rotor_speed_radps"),
+               finite(s.main_rotor_thrust_N, "main_rotor_thrust_N"),
+               finite(s.main_rotor_power_W, "main_rotor_power_W"),
+               finite(s.cfd_staleness_s, "cfd_staleness_s"));
+}
+
+Reason validate(const msg::RotorSources& s) {
+  if (auto r = first(finite_array(s.hub_position_cfd_m, "hub_position_cfd_m"),
+                     finite_array(s.disk_normal_cfd, "disk_normal_cfd"),
+                     in_range(s.search_radius_m, 0.0, 1e4, "search_radius_m"),
+                     in_range(s.search_half_height_m, 0.0, 1e4, "search_half_height_m"))) {
+    return r;
+  }
+  if (s.advance_ns < 0) {
+    return std::string("advance_ns is negative");
+  }
+  for (uint32_t i = 0; i < s.sources._length; ++i) {
+    const auto& p = s.sources._buffer[i];
+    if (auto r = first(finite_array(p.position_cfd_m, "sources.position_cfd_m"),
+                       finite_array(p.force_cfd_N, "sources.force_cfd_N"))) {
+      return "source point " + std::to_string(i) + ": " + *r;
+    }
+  }
+  for (uint32_t i = 0; i < s.queries_cfd_m._length; ++i) {
+    if (auto r = finite(s.queries_cfd_m._buffer[i], "queries_cfd_m")) {
+      return "query point " + std::to_string(i) + ": " + *r;
+    }
+  }
+  return std::nullopt;
+}
+
+Reason validate(const msg::FlowSamples& s) {
+  if (s.status == pilcfd_msg_FLOW_FAILED) {
+    return std::nullopt;  // no velocities promised
+  }
+  for (uint32_t i = 0; i < s.velocity_cfd_mps._length; ++i) {
+    if (auto r = finite(s.velocity_cfd_mps._buffer[i], "velocity_cfd_mps")) {
+      return "query point " + std::to_string(i) + ": " + *r;
+    }
+  }
+  return std::nullopt;
+}
+
+Reason validate(const msg::Telemetry& s) {
+  if (auto r = first(terminated(s.process, "process"), terminated(s.status_text, "status_text"),
+                     finite(s.step_time_p50_s, "step_time_p50_s"),
+                     finite(s.step_time_p95_s, "step_time_p95_s"),
+                     finite(s.step_time_p99_s, "step_time_p99_s"),
+                     finite(s.step_time_max_s, "step_time_max_s"),
+                     finite(s.real_time_factor, "real_time_factor"))) {
+    return r;
+  }
+  for (uint32_t i = 0; i < s.counters._length; ++i) {
+    if (auto r = terminated(s.counters._buffer[i].name, "counters.name")) {
+      return r;
+    }
+  }
+  return std::nullopt;
+}
+
+Reason validate(const msg::SimCommand& s) {
+  return first(terminated(s.target, "target"), terminated(s.argument, "argument"),
+               in_range(static_cast<double>(s.kind), 0, pilcfd_msg_CMD_STOP, "kind"));
+}
+
+}  // namespace pilcfd::net

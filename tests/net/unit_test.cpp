@@ -1,0 +1,311 @@
+// Unit tests of net/: no entity is created, no socket opened.
+#include <dds/dds.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "pilcfd/net/clock.hpp"
+#include "pilcfd/net/domain_config.hpp"
+#include "pilcfd/net/error.hpp"
+#include "pilcfd/net/header.hpp"
+#include "pilcfd/net/histogram.hpp"
+#include "pilcfd/net/messages.hpp"
+#include "pilcfd/net/qos.hpp"
+#include "samples.hpp"
+
+using namespace pilcfd;
+using namespace std::chrono_literals;
+
+TEST(Qos, ProfilesMapToTheSpecifiedPolicies) {
+  auto state = net::qos_spec(net::QosProfile::StateStream);
+  EXPECT_TRUE(state.reliable);
+  EXPECT_FALSE(state.keep_all);
+  EXPECT_EQ(state.depth, 1);
+  EXPECT_FALSE(state.transient_local);
+  ASSERT_TRUE(state.deadline.has_value());
+  EXPECT_EQ(*state.deadline, 50ms);
+
+  auto large = net::qos_spec(net::QosProfile::LargeExchange);
+  EXPECT_TRUE(large.reliable);  // best effort loses fragmented samples
+  EXPECT_GE(large.depth, 2);    // two exchanges in flight in the pipelined coupling
+  EXPECT_FALSE(large.transient_local);
+
+  auto cmd = net::qos_spec(net::QosProfile::Command);
+  EXPECT_TRUE(cmd.reliable);
+  EXPECT_TRUE(cmd.transient_local);  // a late joiner sees the last command
+
+  auto tel = net::qos_spec(net::QosProfile::Telemetry);
+  EXPECT_TRUE(tel.reliable);
+  EXPECT_FALSE(tel.transient_local);
+}
+
+TEST(Qos, BuiltQosCarriesTheSpec) {
+  net::Qos q(net::QosProfile::Command);
+  dds_reliability_kind_t rk{};
+  dds_duration_t blocking = 0;
+  ASSERT_TRUE(dds_qget_reliability(q.get(), &rk, &blocking));
+  EXPECT_EQ(rk, DDS_RELIABILITY_RELIABLE);
+  EXPECT_EQ(blocking, DDS_MSECS(100));
+  dds_durability_kind_t dk{};
+  ASSERT_TRUE(dds_qget_durability(q.get(), &dk));
+  EXPECT_EQ(dk, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_history_kind_t hk{};
+  int32_t depth = 0;
+  ASSERT_TRUE(dds_qget_history(q.get(), &hk, &depth));
+  EXPECT_EQ(hk, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(depth, 8);
+
+  net::Qos s(net::QosProfile::StateStream);
+  dds_duration_t deadline = 0;
+  ASSERT_TRUE(dds_qget_deadline(s.get(), &deadline));
+  EXPECT_EQ(deadline, DDS_MSECS(50));
+}
+
+TEST(Qos, ProfileNamesRoundTrip) {
+  for (auto p : {net::QosProfile::StateStream, net::QosProfile::LargeExchange, net::QosProfile::Command,
+                 net::QosProfile::Telemetry}) {
+    EXPECT_EQ(net::profile_from_name(net::profile_name(p)), p);
+  }
+  EXPECT_FALSE(net::profile_from_name("fastest").has_value());
+}
+
+TEST(Qos, EveryTopicHasItsProfile) {
+  EXPECT_EQ(net::TopicTraits<msg::PilotInput>::profile, net::QosProfile::StateStream);
+  EXPECT_EQ(net::TopicTraits<msg::AircraftState>::profile, net::QosProfile::StateStream);
+  EXPECT_EQ(net::TopicTraits<msg::RotorSources>::profile, net::QosProfile::LargeExchange);
+  EXPECT_EQ(net::TopicTraits<msg::FlowSamples>::profile, net::QosProfile::LargeExchange);
+  EXPECT_EQ(net::TopicTraits<msg::Telemetry>::profile, net::QosProfile::Telemetry);
+  EXPECT_EQ(net::TopicTraits<msg::SimCommand>::profile, net::QosProfile::Command);
+}
+
+TEST(Error, NegativeReturnCodeBecomesExceptionNamingCallAndReason) {
+  EXPECT_EQ(net::check(5, "dds_take"), 5);
+  try {
+    net::check(DDS_RETCODE_BAD_PARAMETER, "dds_create_writer");
+    FAIL();
+  } catch (const net::DdsError& e) {
+    EXPECT_EQ(e.call(), "dds_create_writer");
+    EXPECT_EQ(e.retcode(), DDS_RETCODE_BAD_PARAMETER);
+    std::string what = e.what();
+    EXPECT_NE(what.find("dds_create_writer failed"), std::string::npos) << what;
+    EXPECT_NE(what.find(dds_strretcode(DDS_RETCODE_BAD_PARAMETER)), std::string::npos) << what;
+  }
+}
+
+TEST(Clock, SteppedClockOnlyMovesWhenToldOrSleptOn) {
+  net::SteppedClock c(5ns);
+  EXPECT_EQ(c.now(), 5ns);
+  c.advance(10ns);
+  EXPECT_EQ(c.now(), 15ns);
+  c.sleep_until(100ns);
+  EXPECT_EQ(c.now(), 100ns);
+  c.sleep_until(50ns);  // in the past: no change
+  EXPECT_EQ(c.now(), 100ns);
+  EXPECT_THROW(c.set(10ns), std::invalid_argument);
+  EXPECT_THROW(c.advance(-1ns), std::invalid_argument);
+  EXPECT_FALSE(c.is_wall_clock());
+}
+
+TEST(Clock, SteadyClockIsMonotonicAndSleeps) {
+  net::SteadyClock c;
+  auto t0 = c.now();
+  c.sleep_until(t0 + 2ms);
+  auto t1 = c.now();
+  EXPECT_GE(t1 - t0, 2ms);
+  EXPECT_TRUE(c.is_wall_clock());
+}
+
+TEST(Clock, DeadlineExpiresOnItsClock) {
+  net::SteppedClock c;
+  net::Deadline d(c, 100ms);
+  EXPECT_FALSE(d.expired());
+  EXPECT_EQ(d.remaining(), 100ms);
+  c.advance(60ms);
+  EXPECT_EQ(d.remaining(), 40ms);
+  c.advance(40ms);
+  EXPECT_TRUE(d.expired());
+  EXPECT_EQ(d.remaining(), 0ns);
+}
+
+TEST(Clock, PeriodicLoopKeepsItsRateOnASteppedClock) {
+  net::SteppedClock c;
+  net::PeriodicLoop loop(c, 10ms);
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(loop.wait_next(), 0);
+    c.advance(3ms);  // work shorter than the period
+  }
+  // tick k is due at k * 10 ms; the 100th wait returned at 99 * 10 ms.
+  EXPECT_EQ(c.now(), 990ms + 3ms);
+  EXPECT_EQ(loop.deadline_misses(), 0);
+}
+
+TEST(Clock, PeriodicLoopCountsMissesAndResynchronises) {
+  net::SteppedClock c;
+  net::PeriodicLoop loop(c, 10ms);
+  loop.wait_next();             // tick 0 at 0
+  c.advance(35ms);              // an overrun: ticks at 10, 20, 30 missed
+  EXPECT_EQ(loop.wait_next(), 2);  // 25 ms late: two whole periods missed
+  EXPECT_EQ(loop.deadline_misses(), 1);
+  EXPECT_EQ(loop.last_lateness(), 25ms);
+  // Resynchronised: the next tick is one period after the late one, no burst.
+  EXPECT_EQ(loop.wait_next(), 0);
+  EXPECT_EQ(c.now(), 45ms);
+}
+
+TEST(Histogram, PercentilesWithinBucketResolution) {
+  net::StepHistogram h;
+  std::mt19937 rng(7);
+  std::lognormal_distribution<double> dist(std::log(2e-3), 0.6);
+  std::vector<double> v;
+  for (int i = 0; i < 20000; ++i) {
+    v.push_back(dist(rng));
+    h.record(v.back());
+  }
+  std::sort(v.begin(), v.end());
+  for (double q : {0.5, 0.95, 0.99}) {
+    double exact = v[static_cast<std::size_t>(std::ceil(q * v.size())) - 1];
+    EXPECT_NEAR(h.percentile(q), exact, exact * 0.02) << "q = " << q;
+  }
+  EXPECT_DOUBLE_EQ(h.max(), v.back());
+  EXPECT_EQ(h.count(), 20000u);
+  h.reset();
+  EXPECT_EQ(h.count(), 0u);
+  EXPECT_EQ(h.percentile(0.5), 0.0);
+}
+
+TEST(Histogram, IgnoresBrokenMeasurementsAndClampsExtremes) {
+  net::StepHistogram h;
+  h.record(std::numeric_limits<double>::quiet_NaN());
+  h.record(-1.0);
+  EXPECT_EQ(h.count(), 0u);
+  h.record(1e-9);   // below the first bucket
+  h.record(1e3);    // above the last
+  EXPECT_EQ(h.count(), 2u);
+  EXPECT_LE(h.percentile(0.5), 1e-7 * 1.04);
+  EXPECT_DOUBLE_EQ(h.max(), 1e3);
+}
+
+TEST(Header, StamperNumbersFromOneAndStampsWallTime) {
+  net::SteppedClock wall(123ns);
+  net::HeaderStamper s(wall, net::source_id_of("pilcfd-sim"));
+  msg::Header h{};
+  s.stamp(h, 40ms);
+  EXPECT_EQ(h.sequence_number, 1u);
+  EXPECT_EQ(h.sim_time_ns, 40'000'000);
+  EXPECT_EQ(h.source_wall_time_ns, 123);
+  EXPECT_EQ(h.source_id, net::source_id_of("pilcfd-sim"));
+  wall.advance(1ms);
+  s.stamp(h, 50ms);
+  EXPECT_EQ(h.sequence_number, 2u);
+  EXPECT_EQ(h.source_wall_time_ns, 1'000'123);
+}
+
+TEST(Header, SourceIdsAreStableAndDistinct) {
+  EXPECT_EQ(net::source_id_of("pilcfd-sim"), net::source_id_of("pilcfd-sim"));
+  EXPECT_NE(net::source_id_of("pilcfd-sim"), net::source_id_of("pilcfd-cfd-bridge"));
+  EXPECT_EQ(net::source_id_of(""), 2166136261u);  // FNV-1a offset basis
+}
+
+TEST(Header, SequenceTrackerCountsGapsPerSource) {
+  net::SequenceTracker t;
+  EXPECT_EQ(t.observe(1, 1), 0u);
+  EXPECT_EQ(t.observe(1, 2), 0u);
+  EXPECT_EQ(t.observe(1, 5), 2u);
+  EXPECT_EQ(t.observe(2, 10), 0u);  // first sample of a source: no gap
+  EXPECT_EQ(t.observe(2, 11), 0u);
+  EXPECT_EQ(t.observe(1, 1), 0u);   // source restarted
+  EXPECT_EQ(t.lost(), 2u);
+}
+
+TEST(Validate, FiniteSamplesPassAndNonFiniteFieldsAreNamed) {
+  msg::AircraftState s;
+  test::fill(s, 3);
+  EXPECT_FALSE(net::validate(s).has_value());
+  s.body_rates_radps[1] = std::numeric_limits<double>::infinity();
+  auto why = net::validate(s);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("body_rates_radps[1]"), std::string::npos) << *why;
+}
+
+TEST(Validate, InceptorAxesOutsideTheirRangeAreRefused) {
+  msg::PilotInput p;
+  test::fill(p, 1);
+  EXPECT_FALSE(net::validate(p).has_value());
+  p.collective = 1.5f;
+  ASSERT_TRUE(net::validate(p).has_value());
+  EXPECT_NE(net::validate(p)->find("collective"), std::string::npos);
+  test::fill(p, 1);
+  p.lateral = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(net::validate(p).has_value());
+}
+
+TEST(Validate, BulkPointsAreCheckedOneByOne) {
+  test::Bulk b;
+  msg::RotorSources r;
+  test::fill(r, 2, b, 100, 10);
+  EXPECT_FALSE(net::validate(r).has_value());
+  b.vectors[7].x = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(net::validate(r).has_value());
+  EXPECT_NE(net::validate(r)->find("query point 7"), std::string::npos);
+
+  msg::FlowSamples f;
+  test::fill(f, 2, b);
+  b.vectors[3].z = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(net::validate(f).has_value());
+  f.status = pilcfd_msg_FLOW_FAILED;  // a failed reply promises no velocities
+  EXPECT_FALSE(net::validate(f).has_value());
+}
+
+TEST(Validate, UnterminatedStringsAreRefused) {
+  msg::SimCommand c;
+  test::fill(c, 0);
+  EXPECT_FALSE(net::validate(c).has_value());
+  std::memset(c.target, 'x', sizeof c.target);
+  EXPECT_TRUE(net::validate(c).has_value());
+}
+
+TEST(DomainConfig, UnsetUriUsesTheEmbeddedLoopbackConfiguration) {
+  auto cfg = net::resolve_domain_config(nullptr);
+  ASSERT_TRUE(cfg.xml.has_value());
+  EXPECT_NE(cfg.xml->find("127.0.0.1"), std::string::npos);
+  EXPECT_NE(cfg.xml->find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(cfg.xml->find("<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"), std::string::npos);
+  EXPECT_TRUE(net::resolve_domain_config("  ").xml.has_value());
+}
+
+TEST(DomainConfig, EmbeddedCopyIsTheDeployFile) {
+  std::ifstream in(PILCFD_LOOPBACK_XML_PATH);
+  ASSERT_TRUE(in);
+  std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(file, net::embedded_loopback_config());
+}
+
+TEST(DomainConfig, MissingFileIsNamed) {
+  try {
+    net::resolve_domain_config("file:///no/such/dir/cyclone.xml");
+    FAIL();
+  } catch (const net::NetConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/no/such/dir/cyclone.xml"), std::string::npos);
+  }
+  // In a list, each file is checked; inline XML fragments are left to Cyclone.
+  EXPECT_THROW(net::resolve_domain_config(("<CycloneDDS/>,file://" + std::string(PILCFD_LOOPBACK_XML_PATH) +
+                                           ",/missing.xml").c_str()),
+               net::NetConfigError);
+  auto ok = net::resolve_domain_config(("file://" + std::string(PILCFD_LOOPBACK_XML_PATH)).c_str());
+  EXPECT_FALSE(ok.xml.has_value());
+  ASSERT_EQ(ok.files.size(), 1u);
+}
+
+TEST(DomainConfig, DomainIdFromEnvironmentIsChecked) {
+  setenv("PILCFD_DDS_DOMAIN", "17", 1);
+  EXPECT_EQ(net::domain_id_from_env(), 17u);
+  setenv("PILCFD_DDS_DOMAIN", "231", 1);
+  EXPECT_THROW(net::domain_id_from_env(), net::NetConfigError);
+  setenv("PILCFD_DDS_DOMAIN", "7x", 1);
+  EXPECT_THROW(net::domain_id_from_env(), net::NetConfigError);
+  unsetenv("PILCFD_DDS_DOMAIN");
+  EXPECT_EQ(net::domain_id_from_env(), 0u);
+}
