@@ -12,13 +12,14 @@ pilcfd_require(tomlplusplus)
 pilcfd_require(nlohmann_json)
 pilcfd_require(CLI11)
 pilcfd_require(Threads)
+# MPI: the CFD cluster's transport, and the MPI test harness of tests/mpi.
+pilcfd_require(MPI COMPONENTS C CXX)
 
 if(PILCFD_ENABLE_NET OR PILCFD_ENABLE_COCKPIT)
   pilcfd_require(CycloneDDS)
   pilcfd_require(Boost 1.74)
 endif()
 if(PILCFD_ENABLE_CFD)
-  pilcfd_require(MPI COMPONENTS C CXX)
   pilcfd_require(nanoflann)
   pilcfd_require(HDF5 COMPONENTS C)
   # hypre ships no CMake package on Debian: wrap the library as a target.

@@ -2,7 +2,7 @@
 #   pilcfd_timing  Clock, PeriodicLoop, step-time histogram (no DDS; models may not use it,
 #                  executables and node loops do)
 #   pilcfd_net     the C++ layer over Cyclone DDS's C API
-#   pilcfd_udp     UDP endpoints on Boost.Asio (image-generator outputs)
+#   pilcfd_udp     UDP endpoints and Clock-driven timers on Boost.Asio (cockpit bridge)
 add_library(pilcfd_timing STATIC src/clock.cpp src/histogram.cpp)
 add_library(pilcfd::timing ALIAS pilcfd_timing)
 target_include_directories(pilcfd_timing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -24,10 +24,10 @@ target_include_directories(pilcfd_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(pilcfd_net PUBLIC pilcfd::idl pilcfd::timing CycloneDDS::ddsc
   PRIVATE pilcfd_warnings)
 
-add_library(pilcfd_udp STATIC src/udp.cpp)
+add_library(pilcfd_udp STATIC src/udp.cpp src/asio_timer.cpp)
 add_library(pilcfd::udp ALIAS pilcfd_udp)
 target_include_directories(pilcfd_udp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pilcfd_udp PUBLIC Boost::headers Threads::Threads PRIVATE pilcfd_warnings)
+target_link_libraries(pilcfd_udp PUBLIC pilcfd::timing Boost::headers Threads::Threads PRIVATE pilcfd_warnings)
 target_compile_definitions(pilcfd_udp PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
 add_subdirectory(bench)

@@ -45,3 +45,70 @@ TEST(Udp, DatagramsArriveInOrderWithOneReceiveOutstanding) {
   EXPECT_EQ(tx.sent(), 50u);
   EXPECT_EQ(rx.received(), 50u);
 }
+
+#include "pilcfd/net/asio_timer.hpp"
+
+TEST(AsioTimer, SteppedClockTicksAtExactTimesWithNoWallTime) {
+  boost::asio::io_context io;
+  net::SteppedClock clock(std::chrono::milliseconds(100));
+  std::vector<net::Nanoseconds> times;
+  net::AsioPeriodicTimer timer(io, clock, std::chrono::milliseconds(20), [&](net::Nanoseconds t) {
+    times.push_back(t);
+    if (times.size() == 50) {
+      io.stop();
+    }
+  });
+  timer.start();
+  auto wall0 = std::chrono::steady_clock::now();
+  io.run();
+  EXPECT_LT(std::chrono::steady_clock::now() - wall0, std::chrono::milliseconds(500));
+  ASSERT_EQ(times.size(), 50u);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    EXPECT_EQ(times[k], std::chrono::milliseconds(100 + 20 * static_cast<long>(k)));
+  }
+  EXPECT_EQ(clock.now(), std::chrono::milliseconds(100 + 20 * 49));
+}
+
+TEST(AsioTimer, WallClockTicksKeepTheirRate) {
+  boost::asio::io_context io;
+  net::SteadyClock clock;
+  int ticks = 0;
+  auto t0 = clock.now();
+  net::AsioPeriodicTimer timer(io, clock, std::chrono::milliseconds(5), [&](net::Nanoseconds) {
+    if (++ticks == 40) {
+      io.stop();
+    }
+  });
+  timer.start();
+  io.run();
+  auto elapsed = clock.now() - t0;
+  EXPECT_EQ(ticks, 40);
+  // 39 periods after the first tick; absolute scheduling, so no accumulated drift.
+  EXPECT_GE(elapsed, std::chrono::milliseconds(39 * 5));
+  EXPECT_LT(elapsed, std::chrono::milliseconds(39 * 5 + 2000));  // generous: CI runs tests side by side
+}
+
+TEST(AsioTimer, OverrunningHandlerSkipsMissedTicks) {
+  boost::asio::io_context io;
+  net::SteppedClock clock;
+  std::vector<net::Nanoseconds> times;
+  net::AsioPeriodicTimer timer(io, clock, std::chrono::milliseconds(10), [&](net::Nanoseconds t) {
+    times.push_back(t);
+    if (times.size() == 2) {
+      clock.advance(std::chrono::milliseconds(35));  // the second handler takes 3.5 periods
+    }
+    if (times.size() == 4) {
+      io.stop();
+    }
+  });
+  timer.start();
+  io.run();
+  ASSERT_EQ(times.size(), 4u);
+  EXPECT_EQ(times[0], std::chrono::milliseconds(0));
+  EXPECT_EQ(times[1], std::chrono::milliseconds(10));
+  // At 45 ms the ticks due at 20 and 30 are past: skipped; next due 40 (already
+  // passing) and then 50.
+  EXPECT_EQ(timer.missed(), 2u);
+  EXPECT_EQ(times[2], std::chrono::milliseconds(40));
+  EXPECT_EQ(times[3], std::chrono::milliseconds(50));
+}

@@ -1,0 +1,12 @@
+# MPI test binaries: their own main (mpi_gtest_main.cpp), run through mpiexec.
+add_library(pilcfd_mpi_gtest_main STATIC mpi_gtest_main.cpp)
+target_link_libraries(pilcfd_mpi_gtest_main PUBLIC GTest::gtest MPI::MPI_CXX PRIVATE pilcfd_warnings)
+
+add_executable(test_mpi_mpmd mpmd_test.cpp)
+target_link_libraries(test_mpi_mpmd PRIVATE pilcfd_mpi_gtest_main pilcfd_warnings)
+# As root (CI), Open MPI needs explicit permission; 3 processes on 2 cores need --oversubscribe.
+add_test(NAME mpi.mpmd_bridge_pattern
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+          -n 1 $<TARGET_FILE:test_mpi_mpmd> : -n 2 $<TARGET_FILE:test_mpi_mpmd>)
+set_tests_properties(mpi.mpmd_bridge_pattern PROPERTIES LABELS functional TIMEOUT 120
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
