@@ -1,0 +1,80 @@
+#pragma once
+// Solid geometry by cell blocking: a cell is solid when its centre lies
+// inside any primitive. Later primitives override the surface kind of
+// earlier ones where they overlap. CFD frame (x = -North, y = East, z = Up).
+
+#include <array>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "grid/block.hpp"
+#include "numerics/field.hpp"
+
+namespace pilcfd::cfd {
+
+enum class Surface { no_slip, slip };
+
+// Half-space below a plane through (0, 0, height_m) tilted by slope_deg,
+// falling toward the horizontal direction downhill_azimuth_deg (measured
+// from +x toward +y).
+struct GroundPlane {
+  double height_m = 0.0;
+  double slope_deg = 0.0;
+  double downhill_azimuth_deg = 0.0;
+  Surface surface = Surface::no_slip;
+};
+
+// Box with centre, full sizes and yaw about z (deg, from +x toward +y).
+struct Box {
+  std::array<double, 3> centre_m{};
+  std::array<double, 3> size_m{};
+  double yaw_deg = 0.0;
+  Surface surface = Surface::no_slip;
+};
+
+// Simple frigate shape: a hull box (length x beam, from the sea surface up to
+// the flight deck) and a superstructure / hangar block forward of the flight
+// deck. deck_origin_m is the centre of the flight deck's top surface; the bow
+// points along heading_deg (yaw of the ship's forward axis from +x toward +y;
+// 180 deg = bow to the North, which is -x).
+struct Ship {
+  std::array<double, 3> deck_origin_m{};
+  double heading_deg = 180.0;
+  double length_m = 138.7;
+  double beam_m = 13.7;
+  double deck_height_m = 7.0;           // deck above the sea surface
+  double flight_deck_length_m = 25.0;   // aft of the hangar face
+  double hangar_height_m = 10.0;        // above the deck
+  Surface surface = Surface::no_slip;
+};
+
+// Backward-facing step: solid from the domain's low-x end to edge_x_m, full
+// span in y, from floor_z_m up to floor_z_m + height_m.
+struct Step {
+  double edge_x_m = 0.0;
+  double floor_z_m = 0.0;
+  double height_m = 1.0;
+  Surface surface = Surface::no_slip;
+};
+
+using Primitive = std::variant<GroundPlane, Box, Ship, Step>;
+
+// The boxes a ship or a step is made of (for inside tests and for the
+// domain check).
+std::vector<Box> ship_boxes(const Ship& ship);
+Box step_box(const Step& step, const std::array<double, 2>& domain_x, const std::array<double, 2>& domain_y);
+
+// True if point p (m) is inside the primitive.
+bool inside(const Primitive& prim, const std::array<double, 3>& p, const std::array<double, 2>& domain_x,
+            const std::array<double, 2>& domain_y);
+
+// Empty string if the primitive lies in the domain [lo, hi]; otherwise what
+// is wrong. Boxes (and ships) must lie inside (touching allowed); a ground
+// plane must cut the domain; a step must start at the low-x end.
+std::string check_in_domain(const Primitive& prim, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+
+// Mask of the block's owned cells (ghosts untouched).
+MaskField build_mask(const Block& block, const std::vector<Primitive>& prims);
+
+}  // namespace pilcfd::cfd

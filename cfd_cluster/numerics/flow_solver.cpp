@@ -1,0 +1,577 @@
+#include "numerics/flow_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pilcfd::cfd {
+namespace {
+
+PressureBc pressure_bc(BoundaryKind k) {
+  switch (k) {
+    case BoundaryKind::outflow: return PressureBc::dirichlet;
+    case BoundaryKind::periodic: return PressureBc::periodic;
+    default: return PressureBc::neumann;
+  }
+}
+
+}  // namespace
+
+FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundaries bc,
+                       FlowSettings settings, PhaseTimer* timer)
+    : m_block(std::move(block)), m_comm(comm), m_mask(std::move(mask)), m_bc(bc), m_settings(settings),
+      m_timer(timer) {
+  if (m_block.g != kGhost) throw std::invalid_argument("FlowSolver: block needs ghost width 3");
+  if (m_settings.rk_stages != 2 && m_settings.rk_stages != 3) throw std::invalid_argument("FlowSolver: rk_stages 2 or 3");
+  const int nx = m_block.nx(), ny = m_block.ny(), nz = m_block.nz(), g = kGhost;
+  if (m_mask.n[0] != nx || m_mask.n[1] != ny || m_mask.n[2] != nz || m_mask.g != g)
+    throw std::invalid_argument("FlowSolver: mask does not match the block");
+  for (int d = 0; d < 3; ++d) {
+    const bool per = m_bc.kind[static_cast<std::size_t>(d)][0] == BoundaryKind::periodic;
+    if (per != (m_bc.kind[static_cast<std::size_t>(d)][1] == BoundaryKind::periodic))
+      throw std::invalid_argument("FlowSolver: periodic must be set on both sides of an axis");
+    if (per == comm.physical_boundary(d, 0) && (comm.physical_boundary(d, 0) || comm.physical_boundary(d, 1)))
+      throw std::invalid_argument("FlowSolver: periodic axes must match the communicator's");
+  }
+  for (int c = 0; c < 3; ++c) {
+    const auto cu = static_cast<std::size_t>(c);
+    m_u[cu] = Field3(nx, ny, nz, g);
+    m_u0[cu] = Field3(nx, ny, nz, g);
+    m_rhs[cu] = Field3(nx, ny, nz, g);
+    m_f[cu] = Field3(nx, ny, nz, g);
+  }
+  m_flux = Field3(nx, ny, nz, g);
+  m_p = Field3(nx, ny, nz, 1);
+  m_div = Field3(nx, ny, nz, 1);
+
+  // Mask ghosts: neighbours / periodic, then the domain boundary extends the
+  // boundary cells outward.
+  for (int d = 0; d < 3; ++d) {
+    m_comm.exchange_mask(m_mask, d);
+    for (int s = 0; s < 2; ++s) {
+      if (!m_comm.physical_boundary(d, s)) continue;
+      const int n = m_mask.n[d];
+      for (int k = -g; k <= nz + g; ++k)
+        for (int j = -g; j <= ny + g; ++j)
+          for (int i = -g; i <= nx + g; ++i) {
+            int idx[3] = {i, j, k};
+            if (s == 0 ? idx[d] >= 0 : idx[d] < n) continue;
+            int src[3] = {i, j, k};
+            src[d] = s == 0 ? 0 : n - 1;
+            m_mask(i, j, k) = m_mask(src[0], src[1], src[2]);
+          }
+    }
+  }
+  long long solid = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) solid += m_mask(i, j, k) != kFluid;
+  m_has_solid = m_comm.sum(solid) > 0;
+
+  for (int d = 0; d < 3; ++d) {
+    const auto& a = m_block.axis[static_cast<std::size_t>(d)];
+    auto& idx_ = m_inv_dx[static_cast<std::size_t>(d)];
+    auto& idxc = m_inv_dxc[static_cast<std::size_t>(d)];
+    idx_.assign(a.dx.size() + 1, 0.0);
+    idxc.assign(a.dx.size() + 1, 0.0);
+    for (std::size_t q = 0; q < a.dx.size(); ++q) {
+      idx_[q] = 1.0 / a.dx[q];
+      idxc[q] = a.dxc[q] > 0.0 ? 1.0 / a.dxc[q] : 0.0;
+    }
+    idx_.back() = idx_[a.dx.size() - 1];
+    idxc.back() = idxc[a.dx.size() - 1];
+  }
+
+  // Active faces: in the update range and open (both cells fluid).
+  for (int c = 0; c < 3; ++c) {
+    auto& act = m_active[static_cast<std::size_t>(c)];
+    act.assign(m_u[0].size(), 0);
+    int lo[3] = {0, 0, 0}, hi[3] = {nx - 1, ny - 1, nz - 1};
+    lo[c] = face_lo(c);
+    hi[c] = face_hi(c);
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          int m[3] = {i, j, k};
+          m[c] -= 1;
+          if (m_mask(i, j, k) == kFluid && m_mask(m[0], m[1], m[2]) == kFluid) act[m_u[0].index(i, j, k)] = 1;
+        }
+  }
+
+  // Near-solid flag (cells within 4 of a solid, separable dilation), and the
+  // mirrored first solid layer.
+  m_near_solid.assign(m_u[0].size(), 0);
+  if (m_has_solid) {
+    std::vector<unsigned char> a(m_mask.data.size()), b(m_mask.data.size());
+    for (std::size_t q = 0; q < a.size(); ++q) a[q] = m_mask.data[q] != kFluid;
+    const std::ptrdiff_t st[3] = {1, m_mask.sx, static_cast<std::ptrdiff_t>(m_mask.sx) * m_mask.sy};
+    const int ext[3] = {m_mask.sx, m_mask.sy, m_mask.sz};
+    for (int d = 0; d < 3; ++d) {
+      for (int k = 0; k < ext[2]; ++k)
+        for (int j = 0; j < ext[1]; ++j)
+          for (int i = 0; i < ext[0]; ++i) {
+            const int pos[3] = {i, j, k};
+            const std::size_t q = static_cast<std::size_t>(i + st[1] * j + st[2] * k);
+            unsigned char v = 0;
+            for (int o = -4; o <= 4; ++o) {
+              const int pp = pos[d] + o;
+              if (pp < 0 || pp >= ext[d]) continue;
+              v |= a[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(q) + o * st[d])];
+            }
+            b[q] = v;
+          }
+      std::swap(a, b);
+    }
+    m_near_solid = a;
+    for (int c = 0; c < 3; ++c) {
+      for (int k = -g + 1; k < nz + g; ++k)
+        for (int j = -g + 1; j < ny + g; ++j)
+          for (int i = -g + 1; i < nx + g; ++i) {
+            int m[3] = {i, j, k};
+            m[c] -= 1;
+            const unsigned char hi_kind = m_mask(i, j, k), lo_kind = m_mask(m[0], m[1], m[2]);
+            if (hi_kind == kFluid || lo_kind == kFluid) continue;  // open face or wall face
+            const std::size_t dst = m_u[0].index(i, j, k);
+            for (int d = 0; d < 3; ++d) {
+              if (d == c) continue;
+              bool found = false;
+              for (int s = -1; s <= 1; s += 2) {
+                int q[3] = {i, j, k};
+                q[d] += s;
+                int qm[3] = {q[0], q[1], q[2]};
+                qm[c] -= 1;
+                if (q[d] < -g + 1 || q[d] > m_mask.n[d] + g - 1) continue;
+                if (m_mask(q[0], q[1], q[2]) == kFluid && m_mask(qm[0], qm[1], qm[2]) == kFluid) {
+                  const double sign = hi_kind == kSolidSlip ? 1.0 : -1.0;
+                  m_mirror[static_cast<std::size_t>(c)].push_back({dst, m_u[0].index(q[0], q[1], q[2]), sign});
+                  found = true;
+                  break;
+                }
+              }
+              if (found) break;
+            }
+          }
+    }
+  }
+
+  std::array<std::array<PressureBc, 2>, 3> pbc{};
+  for (int d = 0; d < 3; ++d)
+    for (int s = 0; s < 2; ++s)
+      pbc[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)] = pressure_bc(m_bc.kind[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)]);
+  m_poisson = std::make_unique<MultigridPoisson>(m_block, m_mask, pbc, m_comm, m_settings.mg);
+}
+
+int FlowSolver::face_lo(int c) const {
+  return m_comm.physical_boundary(c, 0) ? 1 : 0;
+}
+int FlowSolver::face_hi(int c) const {
+  const int n = m_block.axis[static_cast<std::size_t>(c)].n;
+  return m_comm.physical_boundary(c, 1) ? n - 1 : n;
+}
+
+void FlowSolver::clear_forces() {
+  for (auto& f : m_f) f.fill(0.0);
+}
+
+void FlowSolver::apply_boundary(int d) {
+  const int g = kGhost;
+  const auto du = static_cast<std::size_t>(d);
+  const int n = m_block.axis[du].n;
+  for (int s = 0; s < 2; ++s) {
+    if (!m_comm.physical_boundary(d, s)) continue;
+    const BoundaryKind kind = m_bc.kind[du][static_cast<std::size_t>(s)];
+    for (int c = 0; c < 3; ++c) {
+      Field3& u = m_u[static_cast<std::size_t>(c)];
+      const double wind = m_bc.wind_mps[static_cast<std::size_t>(c)];
+      const std::ptrdiff_t sd = u.stride(d);
+      int lo[3], hi[3];
+      for (int e = 0; e < 3; ++e) { lo[e] = -g; hi[e] = u.n(e) + g; }
+      lo[d] = hi[d] = 0;
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            int b[3] = {i, j, k};
+            double* U = u.data();
+            if (c == d) {
+              // Normal component: boundary face b, ghosts beyond.
+              b[d] = s == 0 ? 0 : n;
+              const std::size_t f = u.index(b[0], b[1], b[2]);
+              const std::ptrdiff_t out = s == 0 ? -sd : sd;
+              if (kind == BoundaryKind::inflow) U[f] = wind;
+              if (kind == BoundaryKind::slip || kind == BoundaryKind::no_slip) U[f] = 0.0;
+              for (int m = 1; m <= g; ++m) {
+                const std::size_t gi = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + m * out);
+                const std::size_t ii = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) - m * out);
+                switch (kind) {
+                  case BoundaryKind::inflow: U[gi] = wind; break;
+                  case BoundaryKind::outflow: U[gi] = U[f]; break;
+                  default: U[gi] = -U[ii]; break;
+                }
+              }
+            } else {
+              // Tangential component: cell-centred along d, mirrored about
+              // the boundary face.
+              b[d] = s == 0 ? 0 : n - 1;
+              const std::size_t f = u.index(b[0], b[1], b[2]);
+              const std::ptrdiff_t out = s == 0 ? -sd : sd;
+              const int mmax = s == 0 ? g : g + 1;
+              for (int m = 1; m <= mmax; ++m) {
+                const std::size_t gi = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + m * out);
+                const int mi = std::min(m - 1, n - 1);
+                const std::size_t ii = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) - mi * out);
+                switch (kind) {
+                  case BoundaryKind::inflow: U[gi] = wind; break;
+                  case BoundaryKind::outflow: U[gi] = U[f]; break;
+                  case BoundaryKind::slip: U[gi] = U[ii]; break;
+                  default: U[gi] = -U[ii]; break;
+                }
+              }
+            }
+          }
+    }
+  }
+}
+
+void FlowSolver::fill_velocity_ghosts() {
+  Field3* fs[3] = {&m_u[0], &m_u[1], &m_u[2]};
+  for (int d = 0; d < 3; ++d) {
+    m_comm.exchange(fs, d);
+    apply_boundary(d);
+  }
+  for (int c = 0; c < 3; ++c) {
+    double* U = m_u[static_cast<std::size_t>(c)].data();
+    for (const Mirror& m : m_mirror[static_cast<std::size_t>(c)]) U[m.dst] = m.sign * U[m.src];
+  }
+}
+
+// Flux of component C through the low-side interface, along D, of every
+// location in the update range (extended by one along D), convective minus
+// viscous; then its divergence is subtracted from the right-hand side.
+template <int C, int D, bool kSolid>
+void FlowSolver::flux_pass(Field3& T) {
+  const Field3& uc = m_u[C];
+  const Field3& ud = m_u[D];
+  const double* Q = uc.data();
+  const double* A = ud.data();
+  double* F = T.data();
+  double* R = m_rhs[C].data();
+  const std::ptrdiff_t sC = uc.stride(C), sD = uc.stride(D);
+  const double nu = m_settings.nu_m2ps;
+  const int g = kGhost;
+  // Distance between the two locations an interface separates, and width of
+  // the control volume, along D, indexed by the D index + g.
+  const std::vector<double>& inv_dist = C == D ? m_inv_dx[D] : m_inv_dxc[D];
+  const std::vector<double>& inv_h = C == D ? m_inv_dxc[D] : m_inv_dx[D];
+  const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
+  int lo[3] = {0, 0, 0}, hi[3] = {n[0] - 1, n[1] - 1, n[2] - 1};
+  lo[C] = face_lo(C);
+  hi[C] = face_hi(C);
+  int hiF[3] = {hi[0], hi[1], hi[2]};
+  hiF[D] += 1;
+  const unsigned char* near = m_near_solid.data();
+  for (int k = lo[2]; k <= hiF[2]; ++k)
+    for (int j = lo[1]; j <= hiF[1]; ++j) {
+      const std::size_t b = uc.index(0, j, k);
+      for (int i = lo[0]; i <= hiF[0]; ++i) {
+        const std::size_t x = b + static_cast<std::size_t>(i);
+        const int di = D == 0 ? i : D == 1 ? j : k;
+        const double a = 0.5 * (A[x] + A[x - sC]);
+        const double qm3 = Q[x - 3 * sD], qm2 = Q[x - 2 * sD], qm1 = Q[x - sD], q0 = Q[x], q1 = Q[x + sD],
+                     q2 = Q[x + 2 * sD];
+        const double central = (qm3 - 8.0 * qm2 + 37.0 * qm1 + 37.0 * q0 - 8.0 * q1 + q2) * (1.0 / 60.0);
+        const double diss = (qm3 - 5.0 * qm2 + 10.0 * qm1 - 10.0 * q0 + 5.0 * q1 - q2) * (1.0 / 60.0);
+        double phi = a * central + std::fabs(a) * diss;
+        if constexpr (kSolid) {
+          if (near[x] | near[x - sC]) phi = a * 0.5 * (qm1 + q0) + 0.5 * std::fabs(a) * (qm1 - q0);
+        }
+        F[x] = phi - nu * (q0 - qm1) * inv_dist[static_cast<std::size_t>(di + g - (C == D ? 1 : 0))];
+      }
+    }
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      const std::size_t b = uc.index(0, j, k);
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        const std::size_t x = b + static_cast<std::size_t>(i);
+        const int di = D == 0 ? i : D == 1 ? j : k;
+        R[x] -= (F[x + sD] - F[x]) * inv_h[static_cast<std::size_t>(di + g)];
+      }
+    }
+}
+
+void FlowSolver::momentum_rhs() {
+  const double inv_rho = 1.0 / m_settings.density_kgpm3;
+  const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
+  const int g = kGhost;
+  // Source term first: f / (rho V) with V the face's control volume.
+  for (int c = 0; c < 3; ++c) {
+    const auto cu = static_cast<std::size_t>(c);
+    Field3& R = m_rhs[cu];
+    const Field3& f = m_f[cu];
+    int lo[3] = {0, 0, 0}, hi[3] = {n[0] - 1, n[1] - 1, n[2] - 1};
+    lo[c] = face_lo(c);
+    hi[c] = face_hi(c);
+    const auto& ih0 = c == 0 ? m_inv_dxc[0] : m_inv_dx[0];
+    const auto& ih1 = c == 1 ? m_inv_dxc[1] : m_inv_dx[1];
+    const auto& ih2 = c == 2 ? m_inv_dxc[2] : m_inv_dx[2];
+    R.fill(0.0);
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const double w = inv_rho * ih1[static_cast<std::size_t>(j + g)] * ih2[static_cast<std::size_t>(k + g)];
+        const std::size_t b = R.index(0, j, k);
+        for (int i = lo[0]; i <= hi[0]; ++i)
+          R.data()[b + static_cast<std::size_t>(i)] = f.data()[b + static_cast<std::size_t>(i)] * w * ih0[static_cast<std::size_t>(i + g)];
+      }
+  }
+  if (m_has_solid) {
+    flux_pass<0, 0, true>(m_flux); flux_pass<0, 1, true>(m_flux); flux_pass<0, 2, true>(m_flux);
+    flux_pass<1, 0, true>(m_flux); flux_pass<1, 1, true>(m_flux); flux_pass<1, 2, true>(m_flux);
+    flux_pass<2, 0, true>(m_flux); flux_pass<2, 1, true>(m_flux); flux_pass<2, 2, true>(m_flux);
+  } else {
+    flux_pass<0, 0, false>(m_flux); flux_pass<0, 1, false>(m_flux); flux_pass<0, 2, false>(m_flux);
+    flux_pass<1, 0, false>(m_flux); flux_pass<1, 1, false>(m_flux); flux_pass<1, 2, false>(m_flux);
+    flux_pass<2, 0, false>(m_flux); flux_pass<2, 1, false>(m_flux); flux_pass<2, 2, false>(m_flux);
+  }
+}
+
+void FlowSolver::outflow_faces() {
+  // Zero-gradient normal velocity on outflow faces before the projection
+  // corrects it.
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    Field3& u = m_u[du];
+    const int n = m_block.axis[du].n;
+    for (int s = 0; s < 2; ++s) {
+      if (!m_comm.physical_boundary(d, s) || m_bc.kind[du][static_cast<std::size_t>(s)] != BoundaryKind::outflow) continue;
+      int lo[3] = {0, 0, 0}, hi[3] = {m_block.nx() - 1, m_block.ny() - 1, m_block.nz() - 1};
+      lo[d] = hi[d] = s == 0 ? 0 : n;
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            int in[3] = {i, j, k}, cell[3] = {i, j, k};
+            in[d] += s == 0 ? 1 : -1;
+            cell[d] = s == 0 ? 0 : n - 1;
+            u(i, j, k) = m_mask(cell[0], cell[1], cell[2]) == kFluid ? u(in[0], in[1], in[2]) : 0.0;
+          }
+    }
+  }
+}
+
+void FlowSolver::correct(double dte) {
+  const double* P = m_p.data();
+  for (int c = 0; c < 3; ++c) {
+    const auto cu = static_cast<std::size_t>(c);
+    Field3& u = m_u[cu];
+    const unsigned char* act = m_active[cu].data();
+    const auto& idxc = m_inv_dxc[cu];
+    const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
+    int lo[3] = {0, 0, 0}, hi[3] = {n[0] - 1, n[1] - 1, n[2] - 1};
+    lo[c] = face_lo(c);
+    hi[c] = face_hi(c);
+    const std::ptrdiff_t sp = m_p.stride(c);
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const std::size_t x = u.index(i, j, k);
+          if (!act[x]) continue;
+          const std::size_t pc = m_p.index(i, j, k);
+          const int di = c == 0 ? i : c == 1 ? j : k;
+          u.data()[x] -= dte * (P[pc] - P[pc - static_cast<std::size_t>(sp)]) * idxc[static_cast<std::size_t>(di + kGhost)];
+        }
+    // Outflow boundary faces: p = 0 on the face, one-sided gradient.
+    const int na = m_block.axis[cu].n;
+    for (int s = 0; s < 2; ++s) {
+      if (!m_comm.physical_boundary(c, s) || m_bc.kind[cu][static_cast<std::size_t>(s)] != BoundaryKind::outflow) continue;
+      int blo[3] = {0, 0, 0}, bhi[3] = {n[0] - 1, n[1] - 1, n[2] - 1};
+      blo[c] = bhi[c] = s == 0 ? 0 : na;
+      for (int k = blo[2]; k <= bhi[2]; ++k)
+        for (int j = blo[1]; j <= bhi[1]; ++j)
+          for (int i = blo[0]; i <= bhi[0]; ++i) {
+            int cell[3] = {i, j, k};
+            cell[c] = s == 0 ? 0 : na - 1;
+            if (m_mask(cell[0], cell[1], cell[2]) != kFluid) continue;
+            const double half = 0.5 * m_block.axis[cu].width(cell[c]);
+            const double pc = m_p(cell[0], cell[1], cell[2]);
+            u(i, j, k) -= dte * (s == 0 ? pc : -pc) / half;
+          }
+    }
+  }
+}
+
+StepReport FlowSolver::project(double dte) {
+  ScopedPhase phase(m_timer, Phase::poisson);
+  outflow_faces();
+  const int nx = m_block.nx(), ny = m_block.ny(), nz = m_block.nz();
+  const auto& ax = m_block.axis;
+  const Field3& u = m_u[0];
+  const Field3& v = m_u[1];
+  const Field3& w = m_u[2];
+  const double inv_dt = 1.0 / dte;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double dy = ax[1].width(j), dz = ax[2].width(k);
+      for (int i = 0; i < nx; ++i) {
+        const double dx = ax[0].width(i);
+        const double flux = (u(i + 1, j, k) - u(i, j, k)) * dy * dz + (v(i, j + 1, k) - v(i, j, k)) * dx * dz +
+                            (w(i, j, k + 1) - w(i, j, k)) * dx * dy;
+        m_div(i, j, k) = m_mask(i, j, k) == kFluid ? flux * inv_dt : 0.0;
+      }
+    }
+  const PoissonResult r = m_poisson->solve(m_p, m_div, m_settings.poisson_rel_tol, m_settings.poisson_max_cycles);
+  correct(dte);
+  StepReport rep;
+  rep.poisson_cycles = r.cycles;
+  rep.poisson_residual = r.rel_residual;
+  return rep;
+}
+
+void FlowSolver::set_uniform_velocity(const std::array<double, 3>& U) {
+  for (int c = 0; c < 3; ++c) {
+    const auto cu = static_cast<std::size_t>(c);
+    Field3& u = m_u[cu];
+    const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
+    u.fill(0.0);
+    for (int k = 0; k < n[2] + (c == 2); ++k)
+      for (int j = 0; j < n[1] + (c == 1); ++j)
+        for (int i = 0; i < n[0] + (c == 0); ++i) {
+          int m[3] = {i, j, k};
+          m[c] -= 1;
+          if (m_mask(i, j, k) == kFluid && m_mask(m[0], m[1], m[2]) == kFluid) u(i, j, k) = U[cu];
+        }
+  }
+  fill_velocity_ghosts();
+  project(1.0);
+  m_p.fill(0.0);
+  fill_velocity_ghosts();
+}
+
+StepReport FlowSolver::step(double dt) {
+  static constexpr double a3[3] = {0.0, 0.75, 1.0 / 3.0}, b3[3] = {1.0, 0.25, 2.0 / 3.0};
+  static constexpr double a2[2] = {0.0, 0.5}, b2[2] = {1.0, 0.5};
+  const int stages = m_settings.rk_stages;
+  const double* as = stages == 3 ? a3 : a2;
+  const double* bs = stages == 3 ? b3 : b2;
+  StepReport rep;
+  for (int c = 0; c < 3; ++c) m_u0[static_cast<std::size_t>(c)].raw() = m_u[static_cast<std::size_t>(c)].raw();
+  for (int s = 0; s < stages; ++s) {
+    {
+      ScopedPhase phase(m_timer, Phase::convection);
+      // Stage 0 starts from the state the previous step (or the set-up)
+      // left with its ghosts filled.
+      if (s > 0) fill_velocity_ghosts();
+      momentum_rhs();
+      const double a = as[s], b = bs[s];
+      for (int c = 0; c < 3; ++c) {
+        const auto cu = static_cast<std::size_t>(c);
+        double* U = m_u[cu].data();
+        const double* U0 = m_u0[cu].data();
+        const double* R = m_rhs[cu].data();
+        const unsigned char* act = m_active[cu].data();
+        const std::size_t N = m_u[cu].size();
+        for (std::size_t x = 0; x < N; ++x)
+          if (act[x]) U[x] = a * U0[x] + b * (U[x] + dt * R[x]);
+      }
+    }
+    const StepReport r = project(bs[s] * dt);
+    rep.poisson_cycles += r.poisson_cycles;
+    rep.poisson_residual = std::max(rep.poisson_residual, r.poisson_residual);
+  }
+  {
+    ScopedPhase phase(m_timer, Phase::convection);
+    fill_velocity_ghosts();
+  }
+  m_time_s += dt;
+  ++m_step;
+  return rep;
+}
+
+double FlowSolver::cfl(double dt) const {
+  double m = 0.0;
+  const auto& ax = m_block.axis;
+  for (int k = 0; k < m_block.nz(); ++k)
+    for (int j = 0; j < m_block.ny(); ++j)
+      for (int i = 0; i < m_block.nx(); ++i) {
+        if (m_mask(i, j, k) != kFluid) continue;
+        const double c = (0.5 * (std::fabs(m_u[0](i, j, k)) + std::fabs(m_u[0](i + 1, j, k)))) / ax[0].width(i) +
+                         (0.5 * (std::fabs(m_u[1](i, j, k)) + std::fabs(m_u[1](i, j + 1, k)))) / ax[1].width(j) +
+                         (0.5 * (std::fabs(m_u[2](i, j, k)) + std::fabs(m_u[2](i, j, k + 1)))) / ax[2].width(k);
+        m = std::max(m, c);
+      }
+  return m_comm.max(m * dt);
+}
+
+double FlowSolver::max_divergence_per_s() const {
+  double m = 0.0;
+  const auto& ax = m_block.axis;
+  for (int k = 0; k < m_block.nz(); ++k)
+    for (int j = 0; j < m_block.ny(); ++j)
+      for (int i = 0; i < m_block.nx(); ++i) {
+        if (m_mask(i, j, k) != kFluid) continue;
+        const double d = (m_u[0](i + 1, j, k) - m_u[0](i, j, k)) / ax[0].width(i) +
+                         (m_u[1](i, j + 1, k) - m_u[1](i, j, k)) / ax[1].width(j) +
+                         (m_u[2](i, j, k + 1) - m_u[2](i, j, k)) / ax[2].width(k);
+        m = std::max(m, std::fabs(d));
+      }
+  return m_comm.max(m);
+}
+
+double FlowSolver::max_velocity_gradient_per_s() const {
+  double m = 0.0;
+  const auto& ax = m_block.axis;
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < m_block.nz(); ++k)
+      for (int j = 0; j < m_block.ny(); ++j)
+        for (int i = 0; i < m_block.nx(); ++i) {
+          if (m_mask(i, j, k) != kFluid) continue;
+          const Field3& u = m_u[static_cast<std::size_t>(c)];
+          m = std::max(m, std::fabs(u(i + 1, j, k) - u(i, j, k)) / ax[0].width(i));
+          m = std::max(m, std::fabs(u(i, j + 1, k) - u(i, j, k)) / ax[1].width(j));
+          m = std::max(m, std::fabs(u(i, j, k + 1) - u(i, j, k)) / ax[2].width(k));
+        }
+  return m_comm.max(m);
+}
+
+double FlowSolver::net_boundary_outflow_m3ps() const {
+  double q = 0.0;
+  const auto& ax = m_block.axis;
+  const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
+  for (int d = 0; d < 3; ++d)
+    for (int s = 0; s < 2; ++s) {
+      if (!m_comm.physical_boundary(d, s)) continue;
+      const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+      for (int b = 0; b < n[d2]; ++b)
+        for (int a = 0; a < n[d1]; ++a) {
+          int idx[3];
+          idx[d] = s == 0 ? 0 : n[d];
+          idx[d1] = a;
+          idx[d2] = b;
+          const double area = ax[static_cast<std::size_t>(d1)].width(a) * ax[static_cast<std::size_t>(d2)].width(b);
+          const double un = m_u[static_cast<std::size_t>(d)](idx[0], idx[1], idx[2]);
+          q += (s == 0 ? -un : un) * area;
+        }
+    }
+  return m_comm.sum(q);
+}
+
+double FlowSolver::inflow_m3ps() const {
+  double q = 0.0;
+  const auto& ax = m_block.axis;
+  const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
+  for (int d = 0; d < 3; ++d)
+    for (int s = 0; s < 2; ++s) {
+      if (!m_comm.physical_boundary(d, s)) continue;
+      const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+      for (int b = 0; b < n[d2]; ++b)
+        for (int a = 0; a < n[d1]; ++a) {
+          int idx[3];
+          idx[d] = s == 0 ? 0 : n[d];
+          idx[d1] = a;
+          idx[d2] = b;
+          const double area = ax[static_cast<std::size_t>(d1)].width(a) * ax[static_cast<std::size_t>(d2)].width(b);
+          const double un = m_u[static_cast<std::size_t>(d)](idx[0], idx[1], idx[2]);
+          q += std::max(0.0, s == 0 ? un : -un) * area;
+        }
+    }
+  return m_comm.sum(q);
+}
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,139 @@
+#pragma once
+// Incompressible Navier-Stokes on the MAC grid, one block of a decomposition.
+//
+// Equations (CFD frame, SI, kinematic pressure p = P / rho):
+//   du/dt + div(u u) = -grad p + nu lap u + f / rho,   div u = 0.
+// Convection in flux form: the transported velocity is reconstructed at
+// each flux point by the linear 5th-order upwind-biased formula, written as
+// the 6th-order central value plus an upwind dissipation term,
+//   q = (q-3 - 8 q-2 + 37 q-1 + 37 q0 - 8 q1 + q2)/60
+//       + sign(a) (q-3 - 5 q-2 + 10 q-1 - 10 q0 + 5 q1 - q2)/60,
+// (weights in index space; on the stretched grid, ratio <= 1.1, the order
+// degrades gracefully), advecting velocity a = mean of the two neighbouring
+// face values. Its dissipation is the only sub-grid model (implicit LES).
+// Within 4 cells of a solid cell the reconstruction falls back to first-order
+// upwind. Viscous term: 2nd-order central on the stretched grid.
+// Time: SSP Runge-Kutta (3 stages: Shu-Osher; 2 stages: Heun), each stage
+// followed by a pressure projection (Chorin), so every stage is discretely
+// divergence-free. Sign: f is the force of the sources ON the air (N).
+//
+// Boundaries: per domain face inflow (velocity = wind), outflow (zero-
+// gradient velocity, p = 0), slip wall, no-slip wall, periodic. Solid cells
+// (staircase): faces touching a solid cell carry u = 0 (no penetration); the
+// tangential velocity in the first solid layer mirrors the fluid value
+// (+ for slip, - for no-slip surfaces), which sets the wall shear.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "grid/block.hpp"
+#include "numerics/comm.hpp"
+#include "numerics/field.hpp"
+#include "numerics/phase_timer.hpp"
+#include "numerics/poisson_mg.hpp"
+
+namespace pilcfd::cfd {
+
+enum class BoundaryKind { inflow, outflow, slip, no_slip, periodic };
+
+struct FlowBoundaries {
+  std::array<std::array<BoundaryKind, 2>, 3> kind{};  // [axis][low, high]
+  std::array<double, 3> wind_mps{0.0, 0.0, 0.0};
+};
+
+struct FlowSettings {
+  double density_kgpm3 = 1.225;
+  double nu_m2ps = 1.5e-5;
+  int rk_stages = 3;
+  double poisson_rel_tol = 1e-3;
+  int poisson_max_cycles = 30;
+  MgSettings mg;
+};
+
+struct StepReport {
+  int poisson_cycles = 0;      // summed over the stages
+  double poisson_residual = 0; // worst relative residual over the stages
+};
+
+class FlowSolver {
+ public:
+  static constexpr int kGhost = 3;  // stencil half-width of the 5th-order flux
+
+  // `mask`: the solid mask of the owned cells (ghosts are filled here).
+  FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundaries bc, FlowSettings settings,
+             PhaseTimer* timer = nullptr);
+
+  const Block& block() const { return m_block; }
+  const MaskField& mask() const { return m_mask; }
+  const FlowBoundaries& boundaries() const { return m_bc; }
+  const FlowSettings& settings() const { return m_settings; }
+  BlockComm& comm() const { return m_comm; }
+  Field3& velocity(int c) { return m_u[static_cast<std::size_t>(c)]; }
+  const Field3& velocity(int c) const { return m_u[static_cast<std::size_t>(c)]; }
+  Field3& pressure() { return m_p; }  // kinematic, m^2/s^2
+  const Field3& pressure() const { return m_p; }
+  // Face forces (N) of the sources on the air; see sources/deposit.hpp.
+  Field3& force(int c) { return m_f[static_cast<std::size_t>(c)]; }
+  const Field3& force(int c) const { return m_f[static_cast<std::size_t>(c)]; }
+  void clear_forces();
+
+  // Sets every open face to `u` (domain-boundary faces to their boundary
+  // value) and projects.
+  void set_uniform_velocity(const std::array<double, 3>& u_mps);
+  // Advances one time step of dt_s with the current forces.
+  StepReport step(double dt_s);
+  // Projects the current velocity (dt only scales p).
+  StepReport project(double dt_s);
+
+  // Global diagnostics (collective).
+  double cfl(double dt_s) const;
+  double max_divergence_per_s() const;
+  double max_velocity_gradient_per_s() const;
+  double net_boundary_outflow_m3ps() const;
+  double inflow_m3ps() const;
+  // True where the face location of component c at (i,j,k) is updated by the
+  // momentum equation (open, interior or redundant block face).
+  bool active(int c, int i, int j, int k) const {
+    return m_active[static_cast<std::size_t>(c)][m_u[0].index(i, j, k)] != 0;
+  }
+  // Fills all ghost layers (halo, domain boundaries, mirrored solid layer).
+  void fill_velocity_ghosts();
+
+  double time_s() const { return m_time_s; }
+  long long step_count() const { return m_step; }
+  void set_time(double t_s, long long step) { m_time_s = t_s; m_step = step; }
+  bool has_solid() const { return m_has_solid; }
+
+ private:
+  struct Mirror { std::size_t dst, src; double sign; };
+  template <int C, int D, bool kSolid> void flux_pass(Field3& out);
+  void momentum_rhs();
+  void apply_boundary(int axis);
+  void outflow_faces();
+  void correct(double dte);
+  int face_lo(int c) const;
+  int face_hi(int c) const;
+
+  Block m_block;
+  BlockComm& m_comm;
+  MaskField m_mask;
+  FlowBoundaries m_bc;
+  FlowSettings m_settings;
+  PhaseTimer* m_timer;
+  std::array<Field3, 3> m_u, m_u0, m_rhs, m_f;
+  Field3 m_flux;
+  Field3 m_p, m_div;
+  std::array<std::vector<unsigned char>, 3> m_active;
+  std::vector<unsigned char> m_near_solid;  // per location (Field3 layout)
+  std::array<std::vector<Mirror>, 3> m_mirror;  // per component
+  // 1/width along each axis, indexed by local index + g: cell widths and
+  // centre distances.
+  std::array<std::vector<double>, 3> m_inv_dx, m_inv_dxc;
+  std::unique_ptr<MultigridPoisson> m_poisson;
+  bool m_has_solid = false;
+  double m_time_s = 0.0;
+  long long m_step = 0;
+};
+
+}  // namespace pilcfd::cfd

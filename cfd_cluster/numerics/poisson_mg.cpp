@@ -1,0 +1,440 @@
+#include "numerics/poisson_mg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pilcfd::cfd {
+namespace {
+
+constexpr int kG = 1;  // ghost width of every multigrid array
+
+std::size_t cell_id(const std::array<int, 3>& n, int i, int j, int k) {
+  return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k));
+}
+
+}  // namespace
+
+MultigridPoisson::MultigridPoisson(const Block& block, const MaskField& mask,
+                                   const std::array<std::array<PressureBc, 2>, 3>& bc,
+                                   BlockComm& comm, MgSettings settings)
+    : m_comm(comm), m_settings(settings), m_bc(bc) {
+  for (int d = 0; d < 3; ++d)
+    for (int s = 0; s < 2; ++s)
+      m_physical[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)] = comm.physical_boundary(d, s);
+
+  // Level 0 from the block and the mask (fluid with ghost cells for faces
+  // at block interfaces).
+  Level L0;
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    L0.n[du] = block.axis[du].n;
+    L0.off[du] = block.axis[du].offset;
+    L0.global_faces[du] = block.global_faces[du];
+  }
+  const auto& n = L0.n;
+  L0.fluid.assign(static_cast<std::size_t>(n[0]) * n[1] * n[2], 0);
+  for (int d = 0; d < 3; ++d) L0.area[static_cast<std::size_t>(d)] = Field3(n[0], n[1], n[2], kG);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) L0.fluid[cell_id(n, i, j, k)] = mask(i, j, k) == kFluid ? 1 : 0;
+  const auto& ax = block.axis;
+  for (int d = 0; d < 3; ++d) {
+    const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+    auto& A = L0.area[static_cast<std::size_t>(d)];
+    for (int k = 0; k < n[2] + (d == 2); ++k)
+      for (int j = 0; j < n[1] + (d == 1); ++j)
+        for (int i = 0; i < n[0] + (d == 0); ++i) {
+          int idx[3] = {i, j, k};
+          int lo[3] = {i, j, k};
+          lo[d] -= 1;
+          const int a = idx[d];
+          const bool low_bnd = a == 0 && m_physical[static_cast<std::size_t>(d)][0];
+          const bool high_bnd = a == n[static_cast<std::size_t>(d)] && m_physical[static_cast<std::size_t>(d)][1];
+          bool open;
+          if (low_bnd) open = mask(i, j, k) == kFluid;
+          else if (high_bnd) open = mask(lo[0], lo[1], lo[2]) == kFluid;
+          else open = mask(i, j, k) == kFluid && mask(lo[0], lo[1], lo[2]) == kFluid;
+          A(i, j, k) = open ? ax[static_cast<std::size_t>(d1)].width(idx[d1]) * ax[static_cast<std::size_t>(d2)].width(idx[d2]) : 0.0;
+        }
+  }
+  m_levels.push_back(std::move(L0));
+  build_coefficients(m_levels.back());
+
+  // Coarser levels.
+  while (static_cast<int>(m_levels.size()) < m_settings.max_levels) {
+    const Level& F = m_levels.back();
+    std::array<bool, 3> c{};
+    bool any = false;
+    for (int d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      const int gn = static_cast<int>(F.global_faces[du].size()) - 1;
+      // Every rank must be able to halve its count: reduce "cannot" flags.
+      const long long cannot = (F.n[du] % 2 != 0 || F.n[du] < 2) ? 1 : 0;
+      c[du] = m_comm.sum(cannot) == 0 && gn >= 4;
+      any = any || c[du];
+    }
+    if (!any) break;
+    Level C;
+    C.coarsened = c;
+    for (int d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      if (c[du]) {
+        C.n[du] = F.n[du] / 2;
+        C.off[du] = F.off[du] / 2;
+        for (std::size_t q = 0; q < F.global_faces[du].size(); q += 2) C.global_faces[du].push_back(F.global_faces[du][q]);
+      } else {
+        C.n[du] = F.n[du];
+        C.off[du] = F.off[du];
+        C.global_faces[du] = F.global_faces[du];
+      }
+    }
+    const auto& cn = C.n;
+    C.fluid.assign(static_cast<std::size_t>(cn[0]) * cn[1] * cn[2], 0);
+    const int fx = c[0] ? 2 : 1, fy = c[1] ? 2 : 1, fz = c[2] ? 2 : 1;
+    for (int k = 0; k < cn[2]; ++k)
+      for (int j = 0; j < cn[1]; ++j)
+        for (int i = 0; i < cn[0]; ++i) {
+          unsigned char any_fluid = 0;
+          for (int c2 = 0; c2 < fz; ++c2)
+            for (int c1 = 0; c1 < fy; ++c1)
+              for (int c0 = 0; c0 < fx; ++c0)
+                any_fluid |= F.fluid[cell_id(F.n, i * fx + c0, j * fy + c1, k * fz + c2)];
+          C.fluid[cell_id(cn, i, j, k)] = any_fluid;
+        }
+    for (int d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      C.area[du] = Field3(cn[0], cn[1], cn[2], kG);
+      const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+      const int f[3] = {fx, fy, fz};
+      for (int k = 0; k < cn[2] + (d == 2); ++k)
+        for (int j = 0; j < cn[1] + (d == 1); ++j)
+          for (int i = 0; i < cn[0] + (d == 0); ++i) {
+            int base[3] = {i * fx, j * fy, k * fz};
+            double s = 0.0;
+            for (int q2 = 0; q2 < f[d2]; ++q2)
+              for (int q1 = 0; q1 < f[d1]; ++q1) {
+                int fi[3] = {base[0], base[1], base[2]};
+                fi[d1] += q1;
+                fi[d2] += q2;
+                s += F.area[du](fi[0], fi[1], fi[2]);
+              }
+            C.area[du](i, j, k) = s;
+          }
+    }
+    m_levels.push_back(std::move(C));
+    build_coefficients(m_levels.back());
+    long long cells = 1LL * cn[0] * cn[1] * cn[2];
+    if (m_comm.sum(cells) <= 8) break;
+  }
+
+  double dirichlet = 0.0;
+  for (int d = 0; d < 3; ++d)
+    for (int s = 0; s < 2; ++s)
+      if (m_bc[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)] == PressureBc::dirichlet && m_physical[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)]) dirichlet += 1.0;
+  m_singular = m_comm.sum(dirichlet) == 0.0;
+}
+
+void MultigridPoisson::build_coefficients(Level& L) {
+  const auto& n = L.n;
+  std::array<LocalAxis, 3> ax;
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    ax[du] = make_local_axis(L.global_faces[du], L.off[du], n[du], kG);
+  }
+  L.p = Field3(n[0], n[1], n[2], kG);
+  L.r = Field3(n[0], n[1], n[2], kG);
+  L.res = Field3(n[0], n[1], n[2], kG);
+  L.diag = Field3(n[0], n[1], n[2], kG);
+  L.inv_diag = Field3(n[0], n[1], n[2], kG);
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    L.coef[du] = Field3(n[0], n[1], n[2], kG);
+    for (int k = 0; k < n[2] + (d == 2); ++k)
+      for (int j = 0; j < n[1] + (d == 1); ++j)
+        for (int i = 0; i < n[0] + (d == 0); ++i) {
+          const int idx[3] = {i, j, k};
+          const int a = idx[d];
+          const bool low_bnd = a == 0 && m_physical[du][0];
+          const bool high_bnd = a == n[du] && m_physical[du][1];
+          const double A = L.area[du](i, j, k);
+          if (low_bnd || high_bnd) {
+            const int side = low_bnd ? 0 : 1;
+            if (m_bc[du][static_cast<std::size_t>(side)] == PressureBc::dirichlet && A > 0.0) {
+              const int cell = low_bnd ? a : a - 1;
+              int ci[3] = {i, j, k};
+              ci[d] = cell;
+              L.diag(ci[0], ci[1], ci[2]) += A / (0.5 * ax[du].width(cell));
+            }
+            L.coef[du](i, j, k) = 0.0;
+          } else {
+            L.coef[du](i, j, k) = A / ax[du].centre_distance(a);
+          }
+        }
+  }
+  L.fluid_cells = 0;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        double D = L.diag(i, j, k);
+        D += L.coef[0](i, j, k) + L.coef[0](i + 1, j, k) + L.coef[1](i, j, k) + L.coef[1](i, j + 1, k) +
+             L.coef[2](i, j, k) + L.coef[2](i, j, k + 1);
+        const bool fl = L.fluid[cell_id(n, i, j, k)] != 0;
+        L.diag(i, j, k) = fl ? D : 0.0;
+        L.inv_diag(i, j, k) = (fl && D > 0.0) ? 1.0 / D : 0.0;
+        if (fl) ++L.fluid_cells;
+      }
+}
+
+void MultigridPoisson::fill_ghosts(Level& L, Field3& f) {
+  Field3* fs[1] = {&f};
+  for (int d = 0; d < 3; ++d) {
+    m_comm.exchange(fs, d);
+    const auto du = static_cast<std::size_t>(d);
+    for (int s = 0; s < 2; ++s) {
+      if (!m_physical[du][static_cast<std::size_t>(s)]) continue;
+      const double sign = m_bc[du][static_cast<std::size_t>(s)] == PressureBc::dirichlet ? -1.0 : 1.0;
+      const int gi = s == 0 ? -1 : L.n[du];
+      const int ii = s == 0 ? 0 : L.n[du] - 1;
+      int lo[3], hi[3];
+      for (int e = 0; e < 3; ++e) { lo[e] = -kG; hi[e] = L.n[static_cast<std::size_t>(e)] + kG - 1; }
+      lo[d] = hi[d] = 0;
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            int g[3] = {i, j, k}, in[3] = {i, j, k};
+            g[d] = gi;
+            in[d] = ii;
+            f(g[0], g[1], g[2]) = sign * f(in[0], in[1], in[2]);
+          }
+    }
+  }
+}
+
+void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out) {
+  const auto& n = L.n;
+  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
+  const double* P = p.data();
+  const double* cx = L.coef[0].data();
+  const double* cy = L.coef[1].data();
+  const double* cz = L.coef[2].data();
+  const double* D = L.diag.data();
+  double* O = out.data();
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j) {
+      const std::size_t b = p.index(0, j, k);
+      for (int i = 0; i < n[0]; ++i) {
+        const std::size_t c = b + static_cast<std::size_t>(i);
+        O[c] = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
+               cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
+      }
+    }
+}
+
+void MultigridPoisson::apply(const Field3& p, Field3& out) const { apply_level(m_levels[0], p, out); }
+
+void MultigridPoisson::smooth(Level& L, int sweeps) {
+  const auto& n = L.n;
+  Field3& p = L.p;
+  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
+  const double* cx = L.coef[0].data();
+  const double* cy = L.coef[1].data();
+  const double* cz = L.coef[2].data();
+  const double* iD = L.inv_diag.data();
+  const double* R = L.r.data();
+  for (int s = 0; s < sweeps; ++s) {
+    for (int colour = 0; colour < 2; ++colour) {
+      double* P = p.data();
+      for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j) {
+          const std::size_t b = p.index(0, j, k);
+          const int parity = (L.off[0] + L.off[1] + j + L.off[2] + k + colour) & 1;
+          for (int i = parity; i < n[0]; i += 2) {
+            const std::size_t c = b + static_cast<std::size_t>(i);
+            const double nb = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
+                              cz[c] * P[c - sz] + cz[c + sz] * P[c + sz];
+            P[c] = (nb - R[c]) * iD[c];
+          }
+        }
+      fill_ghosts(L, p);
+    }
+  }
+}
+
+void MultigridPoisson::residual(Level& L) const {
+  apply_level(L, L.p, L.res);
+  const auto& n = L.n;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j) {
+      const std::size_t b = L.p.index(0, j, k);
+      double* res = L.res.data() + b;
+      const double* r = L.r.data() + b;
+      const double* iD = L.inv_diag.data() + b;
+      for (int i = 0; i < n[0]; ++i) res[i] = iD[i] != 0.0 ? r[i] - res[i] : 0.0;
+    }
+}
+
+double MultigridPoisson::fluid_norm(const Level& L, const Field3& f) const {
+  double s = 0.0;
+  const auto& n = L.n;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        if (L.inv_diag(i, j, k) != 0.0) s += f(i, j, k) * f(i, j, k);
+  return std::sqrt(m_comm.sum(s));
+}
+
+void MultigridPoisson::remove_mean(Level& L, Field3& f) {
+  double s = 0.0;
+  long long c = 0;
+  const auto& n = L.n;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        if (L.inv_diag(i, j, k) != 0.0) { s += f(i, j, k); ++c; }
+  s = m_comm.sum(s);
+  c = m_comm.sum(c);
+  if (c == 0) return;
+  const double mean = s / static_cast<double>(c);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        if (L.inv_diag(i, j, k) != 0.0) f(i, j, k) -= mean;
+}
+
+void MultigridPoisson::coarse_solve(Level& L) {
+  // Jacobi-preconditioned CG on A p = r (A is negative semi-definite: solve
+  // -A p = -r).
+  const auto& n = L.n;
+  if (m_singular) remove_mean(L, L.r);
+  Field3 x(n[0], n[1], n[2], kG), res(n[0], n[1], n[2], kG), z(n[0], n[1], n[2], kG),
+      d(n[0], n[1], n[2], kG), q(n[0], n[1], n[2], kG);
+  auto dot = [&](const Field3& a, const Field3& b) {
+    double s = 0.0;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) s += a(i, j, k) * b(i, j, k);
+    return m_comm.sum(s);
+  };
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        res(i, j, k) = L.inv_diag(i, j, k) != 0.0 ? -L.r(i, j, k) : 0.0;
+        z(i, j, k) = res(i, j, k) * L.inv_diag(i, j, k);
+        d(i, j, k) = z(i, j, k);
+      }
+  const double r0 = std::sqrt(dot(res, res));
+  double rz = dot(res, z);
+  for (int it = 0; it < m_settings.coarse_max_iterations && r0 > 0.0; ++it) {
+    fill_ghosts(L, d);
+    apply_level(L, d, q);
+    for (std::size_t m = 0; m < q.size(); ++m) q.raw()[m] = -q.raw()[m];
+    const double dq = dot(d, q);
+    if (dq <= 0.0) break;
+    const double alpha = rz / dq;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          x(i, j, k) += alpha * d(i, j, k);
+          res(i, j, k) -= alpha * q(i, j, k);
+          z(i, j, k) = res(i, j, k) * L.inv_diag(i, j, k);
+        }
+    if (std::sqrt(dot(res, res)) <= m_settings.coarse_rel_tol * r0) break;
+    const double rz_new = dot(res, z);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) d(i, j, k) = z(i, j, k) + beta * d(i, j, k);
+  }
+  if (m_singular) remove_mean(L, x);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) L.p(i, j, k) = x(i, j, k);
+  fill_ghosts(L, L.p);
+}
+
+void MultigridPoisson::vcycle(int l) {
+  Level& L = m_levels[static_cast<std::size_t>(l)];
+  if (l + 1 == static_cast<int>(m_levels.size())) {
+    coarse_solve(L);
+    return;
+  }
+  smooth(L, m_settings.pre_sweeps);
+  residual(L);
+  Level& C = m_levels[static_cast<std::size_t>(l + 1)];
+  const int fx = C.coarsened[0] ? 2 : 1, fy = C.coarsened[1] ? 2 : 1, fz = C.coarsened[2] ? 2 : 1;
+  for (int k = 0; k < C.n[2]; ++k)
+    for (int j = 0; j < C.n[1]; ++j)
+      for (int i = 0; i < C.n[0]; ++i) {
+        double s = 0.0;
+        for (int c2 = 0; c2 < fz; ++c2)
+          for (int c1 = 0; c1 < fy; ++c1)
+            for (int c0 = 0; c0 < fx; ++c0) s += L.res(i * fx + c0, j * fy + c1, k * fz + c2);
+        C.r(i, j, k) = C.inv_diag(i, j, k) != 0.0 ? s : 0.0;
+      }
+  C.p.fill(0.0);
+  vcycle(l + 1);
+  fill_ghosts(C, C.p);
+  // Trilinear prolongation in index space: per coarsened axis the nearer
+  // coarse centre weighs 3/4, the farther 1/4.
+  for (int k = 0; k < L.n[2]; ++k) {
+    const int K = k / fz, Kf = fz == 2 ? ((k & 1) ? K + 1 : K - 1) : K;
+    const double wk = fz == 2 ? 0.75 : 1.0;
+    for (int j = 0; j < L.n[1]; ++j) {
+      const int J = j / fy, Jf = fy == 2 ? ((j & 1) ? J + 1 : J - 1) : J;
+      const double wj = fy == 2 ? 0.75 : 1.0;
+      for (int i = 0; i < L.n[0]; ++i) {
+        if (L.inv_diag(i, j, k) == 0.0) continue;
+        const int I = i / fx, If = fx == 2 ? ((i & 1) ? I + 1 : I - 1) : I;
+        const double wi = fx == 2 ? 0.75 : 1.0;
+        const double ci = 1.0 - wi, cj = 1.0 - wj, ck = 1.0 - wk;
+        double v = wk * (wj * (wi * C.p(I, J, K) + ci * C.p(If, J, K)) + cj * (wi * C.p(I, Jf, K) + ci * C.p(If, Jf, K)));
+        if (ck != 0.0)
+          v += ck * (wj * (wi * C.p(I, J, Kf) + ci * C.p(If, J, Kf)) + cj * (wi * C.p(I, Jf, Kf) + ci * C.p(If, Jf, Kf)));
+        L.p(i, j, k) += v;
+      }
+    }
+  }
+  fill_ghosts(L, L.p);
+  smooth(L, m_settings.post_sweeps);
+}
+
+PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles) {
+  Level& L = m_levels[0];
+  const auto& n = L.n;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        const bool fl = L.inv_diag(i, j, k) != 0.0;
+        L.r(i, j, k) = fl ? rhs(i, j, k) : 0.0;
+        L.p(i, j, k) = fl ? p(i, j, k) : 0.0;
+      }
+  if (m_singular) remove_mean(L, L.r);
+  fill_ghosts(L, L.p);
+  const double bnorm = fluid_norm(L, L.r);
+  PoissonResult out;
+  if (bnorm == 0.0) {
+    L.p.fill(0.0);
+  } else {
+    for (;;) {
+      residual(L);
+      out.rel_residual = fluid_norm(L, L.res) / bnorm;
+      if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
+      vcycle(0);
+      ++out.cycles;
+    }
+    if (m_singular) {
+      remove_mean(L, L.p);
+      fill_ghosts(L, L.p);
+    }
+  }
+  for (std::size_t m = 0; m < p.size(); ++m) p.raw()[m] = 0.0;
+  if (p.ghost() < kG) throw std::invalid_argument("MultigridPoisson::solve: p needs ghost width >= 1");
+  for (int k = -kG; k < n[2] + kG; ++k)
+    for (int j = -kG; j < n[1] + kG; ++j)
+      for (int i = -kG; i < n[0] + kG; ++i) p(i, j, k) = L.p(i, j, k);
+  return out;
+}
+
+}  // namespace pilcfd::cfd

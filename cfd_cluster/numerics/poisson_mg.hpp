@@ -1,0 +1,98 @@
+#pragma once
+// Geometric multigrid for the pressure Poisson equation on the stretched,
+// cell-blocked MAC grid.
+//
+// Equation (finite volume, integrated over cell c, kinematic pressure):
+//   sum_faces a_f (p_nb - p_c) - sum_dirichlet b_f p_c = rhs_c,
+//   a_f = A_f / |x_nb - x_c| (open area over centre distance; 0 at a face
+//   touching a solid cell and at a Neumann boundary), b_f = A_f / (dx/2) at a
+//   Dirichlet (p = 0) boundary face. rhs_c = V_c div(u*) / dt. The same
+//   operator is what the projection's gradient and divergence compose to, so
+//   the projected field is discretely divergence-free to the solver tolerance.
+//
+// Cycle: V(pre, post) with red-black Gauss-Seidel (colour by global index
+// parity, so the sweep is independent of the decomposition), summed
+// restriction, trilinear (index-space) prolongation, coarse operators
+// rediscretised from summed open areas (each coarse level keeps the stretched
+// geometry and the blocked faces). An axis is coarsened while every rank's
+// count along it is even; the coarsest level is solved by Jacobi-
+// preconditioned conjugate gradients. With no Dirichlet face the problem is
+// singular: the right-hand side is projected onto mean zero and the mean of
+// p is removed.
+
+#include <array>
+#include <vector>
+
+#include "grid/block.hpp"
+#include "numerics/comm.hpp"
+#include "numerics/field.hpp"
+
+namespace pilcfd::cfd {
+
+enum class PressureBc { neumann, dirichlet, periodic };
+
+struct MgSettings {
+  int pre_sweeps = 2;
+  int post_sweeps = 2;
+  int max_levels = 16;
+  int coarse_max_iterations = 400;
+  double coarse_rel_tol = 1e-4;
+};
+
+struct PoissonResult {
+  int cycles = 0;
+  double rel_residual = 0.0;
+};
+
+class MultigridPoisson {
+ public:
+  // `mask` must have its ghost layers filled (exchanged) to width >= 1.
+  MultigridPoisson(const Block& block, const MaskField& mask,
+                   const std::array<std::array<PressureBc, 2>, 3>& bc, BlockComm& comm,
+                   MgSettings settings = {});
+
+  // Solves A p = rhs (owned cells of rhs are read; p is the initial guess and
+  // the result, its ghosts filled on return). Stops at ||r|| <= rel_tol ||rhs||
+  // (2-norm over fluid cells) or after max_cycles.
+  PoissonResult solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles);
+
+  // out = A p on owned cells (p's ghosts must be filled).
+  void apply(const Field3& p, Field3& out) const;
+  int levels() const { return static_cast<int>(m_levels.size()); }
+  bool singular() const { return m_singular; }
+  std::array<int, 3> level_cells(int l) const { return m_levels[static_cast<std::size_t>(l)].n; }
+
+ private:
+  struct Level {
+    std::array<int, 3> n{};
+    std::array<int, 3> off{};
+    std::array<bool, 3> coarsened{};  // relative to the finer level
+    std::array<std::vector<double>, 3> global_faces;
+    Field3 p, r, res;
+    std::array<Field3, 3> area;  // open face area (m^2), incl. boundary faces
+    std::array<Field3, 3> coef;  // a_f, 0 on boundary faces
+    Field3 diag;                 // D = sum a_f + sum b_f (0 in solid cells)
+    Field3 inv_diag;
+    std::vector<unsigned char> fluid;  // per owned cell
+    long long fluid_cells = 0;
+  };
+
+  void build_coefficients(Level& L);
+  void smooth(Level& L, int sweeps);
+  void residual(Level& L) const;
+  void vcycle(int l);
+  void coarse_solve(Level& L);
+  void fill_ghosts(Level& L, Field3& f);
+  double fluid_norm(const Level& L, const Field3& f) const;
+  void remove_mean(Level& L, Field3& f);
+  static void apply_level(const Level& L, const Field3& p, Field3& out);
+
+  BlockComm& m_comm;
+  MgSettings m_settings;
+  std::array<std::array<PressureBc, 2>, 3> m_bc;
+  std::array<std::array<bool, 2>, 3> m_physical{};
+  std::vector<Level> m_levels;
+  bool m_singular = false;
+};
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,55 @@
+#pragma once
+// MPI implementation of BlockComm: a 3-D Cartesian decomposition
+// (MPI_Cart_create over MPI_Dims_create's factors) and non-blocking halo
+// exchange (Irecv/Isend of packed slabs, one axis at a time so edges and
+// corners follow). Also times its own traffic for the benchmark's halo
+// share.
+
+#include <mpi.h>
+
+#include <array>
+#include <vector>
+
+#include "grid/block.hpp"
+#include "numerics/comm.hpp"
+
+namespace pilcfd::cfd {
+
+class MpiComm final : public BlockComm {
+ public:
+  // Decomposes global cells `global_n` over the ranks of `world`.
+  MpiComm(MPI_Comm world, const std::array<int, 3>& global_n, const std::array<bool, 3>& periodic);
+  ~MpiComm() override;
+  MpiComm(const MpiComm&) = delete;
+  MpiComm& operator=(const MpiComm&) = delete;
+
+  void exchange(std::span<Field3* const> fields, int axis) override;
+  void exchange_mask(MaskField& mask, int axis) override;
+  bool physical_boundary(int axis, int side) const override;
+  double sum(double v) override;
+  double max(double v) override;
+  long long sum(long long v) override;
+  void sum_in_place(std::span<double> values) override;
+  int rank() const override { return m_rank; }
+  int size() const override { return m_size; }
+
+  std::array<int, 3> dims() const { return m_dims; }
+  std::array<int, 3> offset() const { return m_offset; }
+  std::array<int, 3> local_n() const { return m_local; }
+  MPI_Comm cart() const { return m_cart; }
+  double halo_seconds() const { return m_halo_s; }
+
+ private:
+  template <class T> void exchange_raw(T* const* data, std::size_t count, int sx, int sy, int sz, int axis, int g,
+                                       MPI_Datatype type);
+  MPI_Comm m_cart = MPI_COMM_NULL;
+  int m_rank = 0, m_size = 1;
+  std::array<int, 3> m_dims{}, m_coords{}, m_offset{}, m_local{};
+  std::array<bool, 3> m_periodic{};
+  std::array<std::array<int, 2>, 3> m_nb{};
+  std::vector<double> m_send[2], m_recv[2];
+  std::vector<unsigned char> m_bsend[2], m_brecv[2];
+  double m_halo_s = 0.0;
+};
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,104 @@
+#include "sources/disk.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::cfd {
+namespace {
+
+struct Frame { std::array<double, 3> n, e1, e2; };
+
+Frame disk_frame(const std::array<double, 3>& normal) {
+  const double len = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+  if (!(len > 0.0)) throw std::invalid_argument("disk normal must be non-zero");
+  Frame f;
+  f.n = {normal[0] / len, normal[1] / len, normal[2] / len};
+  const std::array<double, 3> t = std::fabs(f.n[0]) < 0.9 ? std::array<double, 3>{1, 0, 0} : std::array<double, 3>{0, 1, 0};
+  const double dot = t[0] * f.n[0] + t[1] * f.n[1] + t[2] * f.n[2];
+  std::array<double, 3> e1{t[0] - dot * f.n[0], t[1] - dot * f.n[1], t[2] - dot * f.n[2]};
+  const double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  for (double& v : e1) v /= l1;
+  f.e1 = e1;
+  f.e2 = {f.n[1] * e1[2] - f.n[2] * e1[1], f.n[2] * e1[0] - f.n[0] * e1[2], f.n[0] * e1[1] - f.n[1] * e1[0]};
+  return f;
+}
+
+}  // namespace
+
+double disk_plane_spacing_m(const UniformDisk& d) {
+  return d.n_planes > 1 ? 2.0 * 2.63 * d.eps_m / (d.n_planes - 1) : 0.0;
+}
+
+std::vector<std::array<double, 3>> disk_plane_points(const UniformDisk& d) {
+  const Frame f = disk_frame(d.normal);
+  std::vector<std::array<double, 3>> pts;
+  for (int r = 0; r < d.n_r; ++r) {
+    // Equal-area annuli; the point sits at the annulus' area-mean radius.
+    const double r0 = d.radius_m * std::sqrt(static_cast<double>(r) / d.n_r);
+    const double r1 = d.radius_m * std::sqrt(static_cast<double>(r + 1) / d.n_r);
+    const double rm = std::sqrt(0.5 * (r0 * r0 + r1 * r1));
+    for (int a = 0; a < d.n_psi; ++a) {
+      const double psi = 2.0 * units::pi * (a + 0.5) / d.n_psi;
+      const double c = rm * std::cos(psi), s = rm * std::sin(psi);
+      pts.push_back({d.centre_m[0] + c * f.e1[0] + s * f.e2[0], d.centre_m[1] + c * f.e1[1] + s * f.e2[1],
+                     d.centre_m[2] + c * f.e1[2] + s * f.e2[2]});
+    }
+  }
+  return pts;
+}
+
+std::vector<SourcePoint> build_disk_sources(const UniformDisk& d) {
+  if (d.n_psi < 1 || d.n_r < 1 || d.n_planes < 1 || !(d.radius_m > 0.0) || !(d.eps_m > 0.0))
+    throw std::invalid_argument("disk: need n_psi, n_r, n_planes >= 1, radius > 0, eps > 0");
+  const Frame f = disk_frame(d.normal);
+  std::vector<double> w(static_cast<std::size_t>(d.n_planes));
+  std::vector<double> p(static_cast<std::size_t>(d.n_planes));
+  double sum = 0.0;
+  for (int q = 0; q < d.n_planes; ++q) {
+    p[static_cast<std::size_t>(q)] = d.n_planes > 1 ? -2.63 * d.eps_m + q * disk_plane_spacing_m(d) : 0.0;
+    const double x = p[static_cast<std::size_t>(q)] / d.eps_m;
+    w[static_cast<std::size_t>(q)] = std::exp(-x * x) / (d.eps_m * std::sqrt(units::pi));
+    sum += w[static_cast<std::size_t>(q)];
+  }
+  for (double& x : w) x /= sum;  // discrete weights sum to exactly one
+  const auto plane = disk_plane_points(d);
+  const double share = d.thrust_N / static_cast<double>(plane.size());
+  std::vector<SourcePoint> out;
+  out.reserve(plane.size() * w.size());
+  for (const auto& x : plane)
+    for (std::size_t q = 0; q < w.size(); ++q) {
+      SourcePoint s;
+      for (int c = 0; c < 3; ++c) {
+        s.x_m[static_cast<std::size_t>(c)] = x[static_cast<std::size_t>(c)] + p[q] * f.n[static_cast<std::size_t>(c)];
+        s.f_N[static_cast<std::size_t>(c)] = -share * w[q] * f.n[static_cast<std::size_t>(c)];
+      }
+      out.push_back(s);
+    }
+  return out;
+}
+
+std::vector<SourcePoint> read_source_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open source-point file " + path);
+  std::vector<SourcePoint> out;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#' || line.find_first_of("abcdefghijklmnopqrstuvwyz_") != std::string::npos) continue;
+    for (char& c : line)
+      if (c == ',') c = ' ';
+    std::istringstream ss(line);
+    SourcePoint s;
+    if (!(ss >> s.x_m[0] >> s.x_m[1] >> s.x_m[2] >> s.f_N[0] >> s.f_N[1] >> s.f_N[2]))
+      throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": need x_m,y_m,z_m,fx_N,fy_N,fz_N");
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace pilcfd::cfd

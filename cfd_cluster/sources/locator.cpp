@@ -1,0 +1,85 @@
+#include "sources/locator.hpp"
+
+#include <nanoflann.hpp>
+
+#include <cmath>
+
+namespace pilcfd::cfd {
+
+struct CellLocator::Tree {
+  struct Cloud {
+    std::vector<std::array<double, 3>> pts;
+    std::vector<std::array<int, 3>> ids;
+    std::size_t kdtree_get_point_count() const { return pts.size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][d]; }
+    template <class B> bool kdtree_get_bbox(B&) const { return false; }
+  };
+  using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3>;
+  Cloud cloud;
+  std::unique_ptr<Index> index;
+};
+
+CellLocator::CellLocator(const Block& block) : m_block(block), m_tree(std::make_unique<Tree>()) {
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const auto& f = block.global_faces[du];
+    // Longest run of equal widths = the uniform core.
+    int best_start = 0, best_len = 0;
+    for (std::size_t i = 0; i + 1 < f.size();) {
+      const double h = f[i + 1] - f[i];
+      std::size_t j = i + 1;
+      while (j + 1 < f.size() && std::fabs((f[j + 1] - f[j]) - h) <= 1e-9 * h) ++j;
+      if (static_cast<int>(j - i) > best_len) { best_len = static_cast<int>(j - i); best_start = static_cast<int>(i); }
+      i = j;
+    }
+    m_core_first[du] = best_start;
+    m_core_lo[du] = f[static_cast<std::size_t>(best_start)];
+    m_core_hi[du] = f[static_cast<std::size_t>(best_start + best_len)];
+    m_h[du] = (m_core_hi[du] - m_core_lo[du]) / best_len;
+    const auto& a = block.axis[du];
+    m_lo[du] = a.centre(-1);
+    m_hi[du] = a.centre(a.n);
+  }
+  auto& c = m_tree->cloud;
+  for (int k = -1; k <= block.nz(); ++k)
+    for (int j = -1; j <= block.ny(); ++j)
+      for (int i = -1; i <= block.nx(); ++i) {
+        c.pts.push_back({block.axis[0].centre(i), block.axis[1].centre(j), block.axis[2].centre(k)});
+        c.ids.push_back({i, j, k});
+      }
+  m_tree->index = std::make_unique<Tree::Index>(3, c, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  m_tree->index->buildIndex();
+}
+
+CellLocator::~CellLocator() = default;
+
+bool CellLocator::in_core(const std::array<double, 3>& x) const {
+  for (std::size_t d = 0; d < 3; ++d)
+    if (x[d] < m_core_lo[d] || x[d] >= m_core_hi[d]) return false;
+  return true;
+}
+
+std::optional<std::array<int, 3>> CellLocator::locate_tree(const std::array<double, 3>& x) const {
+  for (std::size_t d = 0; d < 3; ++d)
+    if (x[d] < m_lo[d] || x[d] > m_hi[d]) return std::nullopt;
+  std::size_t idx = 0;
+  double dist2 = 0.0;
+  nanoflann::KNNResultSet<double> rs(1);
+  rs.init(&idx, &dist2);
+  m_tree->index->findNeighbors(rs, x.data(), nanoflann::SearchParams());
+  return m_tree->cloud.ids[idx];
+}
+
+std::optional<std::array<int, 3>> CellLocator::locate(const std::array<double, 3>& x) const {
+  for (std::size_t d = 0; d < 3; ++d)
+    if (x[d] < m_lo[d] || x[d] > m_hi[d]) return std::nullopt;
+  if (!in_core(x)) return locate_tree(x);
+  std::array<int, 3> out{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    const int global = m_core_first[d] + static_cast<int>(std::floor((x[d] - m_core_lo[d]) / m_h[d]));
+    out[d] = global - m_block.axis[d].offset;
+  }
+  return out;
+}
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,96 @@
+// Poisson multigrid: second order on a manufactured solution on a stretched
+// grid, mesh-independent convergence, singular (all-Neumann) case with
+// blocked cells.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "numerics/poisson_mg.hpp"
+#include "test_util.hpp"
+
+using namespace pilcfd::cfd;
+namespace t = pilcfd::cfd::test;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// p = cos(pi x) sin(pi y) sin(pi z) on [0,1]^3: Neumann in x, Dirichlet
+// (p = 0) in y and z. Returns the max error of the discrete solution.
+double manufactured_error(int n, int* cycles) {
+  const auto fx = t::smooth_stretched_faces(0, 1, n, 0.4);
+  const auto fy = t::smooth_stretched_faces(0, 1, n, -0.3);
+  const auto fz = t::uniform_faces(0, 1, n);
+  const Block b = t::serial_block({fx, fy, fz}, 1);
+  MaskField mask(n, n, n, 1);
+  SerialComm comm;
+  std::array<std::array<PressureBc, 2>, 3> bc{};
+  bc[0] = {PressureBc::neumann, PressureBc::neumann};
+  bc[1] = {PressureBc::dirichlet, PressureBc::dirichlet};
+  bc[2] = {PressureBc::dirichlet, PressureBc::dirichlet};
+  MultigridPoisson mg(b, mask, bc, comm);
+  Field3 p(n, n, n, 1), rhs(n, n, n, 1);
+  const auto& a = b.axis;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        // Cell integral of lap p = flux of grad p through the faces (exact).
+        const double x0 = a[0].face(i), x1 = a[0].face(i + 1), y0 = a[1].face(j), y1 = a[1].face(j + 1), z0 = a[2].face(k),
+                     z1 = a[2].face(k + 1);
+        // Integrals of the separable factors over the cell.
+        const double Ic = (std::sin(kPi * x1) - std::sin(kPi * x0)) / kPi;      // int cos(pi x)
+        const double Is_y = (std::cos(kPi * y0) - std::cos(kPi * y1)) / kPi;    // int sin(pi y)
+        const double Is_z = (std::cos(kPi * z0) - std::cos(kPi * z1)) / kPi;
+        const double dpx = -kPi * (std::sin(kPi * x1) - std::sin(kPi * x0));    // [dp/dx]_x0^x1 / (sin sin)
+        const double dpy = kPi * (std::cos(kPi * y1) - std::cos(kPi * y0));
+        const double dpz = kPi * (std::cos(kPi * z1) - std::cos(kPi * z0));
+        rhs(i, j, k) = dpx * Is_y * Is_z + Ic * dpy * Is_z + Ic * Is_y * dpz;
+      }
+  const auto r = mg.solve(p, rhs, 1e-11, 60);
+  *cycles = r.cycles;
+  EXPECT_LE(r.rel_residual, 1e-11);
+  double err = 0.0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double ex = std::cos(kPi * a[0].centre(i)) * std::sin(kPi * a[1].centre(j)) * std::sin(kPi * a[2].centre(k));
+        err = std::max(err, std::fabs(p(i, j, k) - ex));
+      }
+  return err;
+}
+
+}  // namespace
+
+TEST(PoissonMultigrid, SecondOrderOnStretchedGrid) {
+  int c16 = 0, c32 = 0;
+  const double e16 = manufactured_error(16, &c16);
+  const double e32 = manufactured_error(32, &c32);
+  const double order = std::log2(e16 / e32);
+  std::printf("manufactured: err16 %.3e err32 %.3e order %.2f cycles %d %d\n", e16, e32, order, c16, c32);
+  EXPECT_GT(order, 1.8);
+  EXPECT_LT(e32, 5e-3);
+  // Multigrid: cycle count does not grow with the grid.
+  EXPECT_LE(c32, c16 + 3);
+  EXPECT_LE(c32, 25);
+}
+
+TEST(PoissonMultigrid, SingularNeumannWithBlockedCellsConverges) {
+  const int n = 16;
+  const Block b = t::serial_block({t::uniform_faces(0, 1, n), t::uniform_faces(0, 2, n), t::smooth_stretched_faces(0, 1, n, 0.3)}, 1);
+  MaskField mask(n, n, n, 1);
+  for (int k = 0; k < 6; ++k)
+    for (int j = 4; j < 9; ++j)
+      for (int i = 5; i < 10; ++i) mask(i, j, k) = kSolidNoSlip;
+  SerialComm comm;
+  std::array<std::array<PressureBc, 2>, 3> bc{};
+  for (auto& s : bc) s = {PressureBc::neumann, PressureBc::neumann};
+  MultigridPoisson mg(b, mask, bc, comm);
+  EXPECT_TRUE(mg.singular());
+  Field3 p(n, n, n, 1), rhs(n, n, n, 1), ap(n, n, n, 1);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) rhs(i, j, k) = mask(i, j, k) == kFluid ? std::sin(1.0 * i + 2.0 * j) + 0.1 * k : 0.0;
+  const auto r = mg.solve(p, rhs, 1e-10, 60);
+  EXPECT_LE(r.rel_residual, 1e-10);
+  EXPECT_LE(r.cycles, 40);
+}
