@@ -8,5 +8,7 @@ target_link_libraries(test_mpi_mpmd PRIVATE pilcfd_mpi_gtest_main pilcfd_warning
 add_test(NAME mpi.mpmd_bridge_pattern
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
           -n 1 $<TARGET_FILE:test_mpi_mpmd> : -n 2 $<TARGET_FILE:test_mpi_mpmd>)
+# Leak checking is off for MPI processes under the asan preset: Open MPI's
+# plugins are unloaded at MPI_Finalize and leave unattributable allocations.
 set_tests_properties(mpi.mpmd_bridge_pattern PROPERTIES LABELS functional TIMEOUT 120
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
