@@ -1,5 +1,11 @@
 # Flight-dynamics host: fdm/ (the model, a plain library), control/ (NLDI),
-# and the pilcfd-sim executable.
+# and the pilcfd-sim executable (app/).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fdm/CMakeLists.txt)
   add_subdirectory(fdm)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/control/CMakeLists.txt)
+  add_subdirectory(control)
 endif()

@@ -1,0 +1,305 @@
+#include "commands.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "fdm/aircraft/integrator.hpp"
+#include "fdm/aircraft/model.hpp"
+#include "fdm/trim/linearize.hpp"
+#include "fdm/trim/trim.hpp"
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::sim_app {
+
+namespace u = pilcfd::units;
+using nlohmann::json;
+namespace fdm = pilcfd::fdm;
+
+namespace {
+
+// Options shared by trim and linearize: the aircraft and a flight condition.
+struct ConditionOptions {
+  std::string aircraft;
+  double speed_kt = 0.0;
+  double climb_fpm = 0.0;
+  double altitude_ft = 0.0;
+  std::optional<double> height_agl_ft;
+  std::optional<double> weight_lb;
+  bool json = false;
+
+  void add_to(CLI::App& sub, bool speed_required) {
+    sub.add_option("--aircraft", aircraft, "aircraft folder holding aircraft.toml (e.g. data/uh60a)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    auto* speed = sub.add_option("--speed-kt", speed_kt, "horizontal true airspeed, kt")->check(CLI::Range(0.0, 170.0));
+    if (speed_required) {
+      speed->required();
+    }
+    sub.add_option("--climb-fpm", climb_fpm, "rate of climb, ft/min (negative: descent)")
+        ->check(CLI::Range(-2000.0, 2000.0));
+    sub.add_option("--altitude-ft", altitude_ft, "pressure altitude, ft")->check(CLI::Range(-1000.0, 15000.0));
+    sub.add_option("--height-agl-ft", height_agl_ft,
+                   "main-rotor hub height above flat ground, ft (ground effect); omit: out of ground effect")
+        ->check(CLI::Range(13.0, 2000.0));
+    sub.add_option("--weight-lb", weight_lb, "gross weight, lb (range from the aircraft file)");
+    sub.add_flag("--json", json, "print JSON");
+  }
+
+  fdm::AircraftConfig load() const {
+    fdm::AircraftConfig cfg = fdm::load_aircraft(aircraft);
+    if (weight_lb) {
+      fdm::set_gross_weight(cfg, u::lbf_to_N(*weight_lb), "--weight-lb");
+    }
+    return cfg;
+  }
+
+  fdm::FlightCondition condition() const {
+    fdm::FlightCondition fc;
+    fc.speed_mps = u::kt_to_mps(speed_kt);
+    fc.climb_mps = climb_fpm * u::mps_per_fpm;
+    fc.altitude_m = u::ft_to_m(altitude_ft);
+    if (height_agl_ft) {
+      fc.hub_height_agl_m = u::ft_to_m(*height_agl_ft);
+    }
+    return fc;
+  }
+};
+
+json trim_json(const fdm::TrimResult& t, const fdm::Trimmer& trimmer, double weight_N) {
+  const auto& a = t.average;
+  json j;
+  j["converged"] = t.converged;
+  j["iterations"] = t.iterations;
+  j["residual"] = t.residual;
+  j["tolerance"] = trimmer.options().tolerance;
+  j["residual_units"] = "max |u v w dot| m/s^2 and |p q r dot| rad/s^2, rotor-averaged";
+  j["tried"] = t.tried;
+  j["speed_kt"] = u::mps_to_kt(t.condition.speed_mps);
+  j["climb_fpm"] = t.condition.climb_mps / u::mps_per_fpm;
+  j["altitude_ft"] = u::m_to_ft(t.condition.altitude_m);
+  j["hub_height_agl_ft"] = t.condition.hub_height_agl_m ? json(u::m_to_ft(*t.condition.hub_height_agl_m)) : json();
+  j["weight_lb"] = u::N_to_lbf(weight_N);
+  j["controls_pct"] = {{"lateral", t.controls.lateral},
+                       {"longitudinal", t.controls.longitudinal},
+                       {"collective", t.controls.collective},
+                       {"pedal", t.controls.pedal}};
+  j["blade_pitch_deg"] = {{"collective_root", u::rad_to_deg(t.pitch.theta0_rad)},
+                          {"cyclic_1s", u::rad_to_deg(t.pitch.theta1s_rad)},
+                          {"cyclic_1c", u::rad_to_deg(t.pitch.theta1c_rad)},
+                          {"tail_rotor_075R", u::rad_to_deg(t.pitch.tail_rad)}};
+  j["attitude_deg"] = {{"roll", u::rad_to_deg(t.roll_rad)}, {"pitch", u::rad_to_deg(t.pitch_rad)}};
+  j["flapping_deg"] = {{"a0", u::rad_to_deg(a.a0_rad)}, {"a1s", u::rad_to_deg(a.a1s_rad)},
+                       {"b1s", u::rad_to_deg(a.b1s_rad)}};
+  j["main_rotor"] = {{"thrust_N", a.thrust_N},
+                     {"torque_Nm", a.hub_torque_Nm},
+                     {"power_W", t.main_power_W},
+                     {"power_hp", u::W_to_hp(t.main_power_W)},
+                     {"ct", a.ct},
+                     {"rotor_speed_radps", t.omega_radps},
+                     {"mean_lag_deg", u::rad_to_deg(a.mean_lag_rad)}};
+  j["tail_rotor"] = {{"thrust_N", a.tail_thrust_N},
+                     {"power_W", a.tail_power_W},
+                     {"power_hp", u::W_to_hp(a.tail_power_W)}};
+  j["total_power_W"] = t.total_power_W;
+  j["total_power_hp"] = u::W_to_hp(t.total_power_W);
+  j["inflow"] = {{"lambda0", a.lambda0},
+                 {"vi_mps", a.mean_induced_velocity_mps},
+                 {"ground_effect_factor", a.ground_effect_factor}};
+  j["airframe_force_body_N"] = {{"fuselage_z", a.fuselage_force_body_N.z()},
+                                {"empennage_z", a.empennage_force_body_N.z()},
+                                {"fuselage_x", a.fuselage_force_body_N.x()}};
+  return j;
+}
+
+void print_trim_text(const json& j) {
+  std::cout << "trim " << (j["converged"].get<bool>() ? "converged" : "NOT converged") << " in "
+            << j["iterations"] << " iterations, residual " << j["residual"] << "\n"
+            << "  controls %: lat " << j["controls_pct"]["lateral"] << ", lon " << j["controls_pct"]["longitudinal"]
+            << ", col " << j["controls_pct"]["collective"] << ", ped " << j["controls_pct"]["pedal"] << "\n"
+            << "  attitude deg: roll " << j["attitude_deg"]["roll"] << ", pitch " << j["attitude_deg"]["pitch"]
+            << "\n  main rotor: thrust " << j["main_rotor"]["thrust_N"] << " N, power "
+            << j["main_rotor"]["power_hp"] << " hp; tail rotor thrust " << j["tail_rotor"]["thrust_N"]
+            << " N; total " << j["total_power_hp"] << " hp\n";
+}
+
+std::string failure_message(const fdm::TrimResult& t) {
+  std::ostringstream os;
+  os << "trim did not converge: residual " << t.residual << " (tolerance "
+     << fdm::TrimOptions{}.tolerance << "); tried:";
+  for (const auto& s : t.tried) {
+    os << "\n  " << s;
+  }
+  return os.str();
+}
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (int k = 0; k < m.cols(); ++k) {
+      row.push_back(m(i, k));
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json linear_json(const fdm::LinearModel& lm, const fdm::Trimmer& trimmer, double weight_N) {
+  json j;
+  j["speed_kt"] = u::mps_to_kt(lm.trim.condition.speed_mps);
+  j["states"] = {"u_mps", "v_mps", "w_mps", "p_radps", "q_radps", "r_radps", "phi_rad", "theta_rad", "psi_rad"};
+  j["controls"] = {"lateral_pct", "longitudinal_pct", "collective_pct", "pedal_pct"};
+  j["A"] = matrix_json(lm.a);
+  j["B"] = matrix_json(lm.b);
+  json ev = json::array();
+  for (const auto& e : lm.eigenvalues) {
+    ev.push_back({{"re", e.real()}, {"im", e.imag()}});
+  }
+  j["eigenvalues"] = ev;
+  Eigen::Matrix<double, 9, 1> x0;
+  x0.head<3>() = lm.trim.state.segment<3>(fdm::sx::velocity);
+  x0.segment<3>(3).setZero();
+  x0[6] = lm.trim.roll_rad;
+  x0[7] = lm.trim.pitch_rad;
+  x0[8] = 0.0;
+  j["trim_state"] = matrix_json(x0.transpose());
+  j["trim"] = trim_json(lm.trim, trimmer, weight_N);
+  return j;
+}
+
+}  // namespace
+
+CommandAction add_trim_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("trim", "trim the aircraft in a steady flight condition");
+  auto opt = std::make_shared<ConditionOptions>();
+  opt->add_to(*sub, true);
+  return [opt]() {
+    const fdm::AircraftConfig cfg = opt->load();
+    const fdm::Model model(cfg);
+    const fdm::Trimmer trimmer(model);
+    const fdm::TrimResult t = trimmer.solve(opt->condition());
+    const json j = trim_json(t, trimmer, cfg.gross_weight_N);
+    if (opt->json) {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      print_trim_text(j);
+    }
+    if (!t.converged) {
+      std::cerr << "pilcfd-sim: " << failure_message(t) << "\n";
+      return 3;
+    }
+    return 0;
+  };
+}
+
+CommandAction add_linearize_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("linearize", "A, B and eigenvalues about a trim, or a speed schedule");
+  auto opt = std::make_shared<ConditionOptions>();
+  opt->add_to(*sub, false);
+  auto schedule = std::make_shared<bool>(false);
+  auto out = std::make_shared<std::string>();
+  sub->add_flag("--schedule", *schedule, "linearise at 0, 20, ..., 140 kt (level flight)");
+  sub->add_option("--out", *out, "write the JSON here instead of standard output");
+  return [opt, schedule, out]() {
+    const fdm::AircraftConfig cfg = opt->load();
+    const fdm::Model model(cfg);
+    const fdm::Trimmer trimmer(model);
+    json j;
+    if (*schedule) {
+      j["aircraft"] = cfg.name;
+      j["generated_by"] = "pilcfd-sim linearize --aircraft <dir> --schedule --out <file>";
+      j["weight_lb"] = u::N_to_lbf(cfg.gross_weight_N);
+      j["altitude_ft"] = opt->altitude_ft;
+      j["states"] = {"u_mps", "v_mps", "w_mps", "p_radps", "q_radps", "r_radps", "phi_rad", "theta_rad", "psi_rad"};
+      j["controls"] = {"lateral_pct", "longitudinal_pct", "collective_pct", "pedal_pct"};
+      j["models"] = json::array();
+      std::optional<fdm::TrimResult> prev;
+      for (int kt = 0; kt <= 140; kt += 20) {
+        ConditionOptions c = *opt;
+        c.speed_kt = kt;
+        c.climb_fpm = 0.0;
+        const fdm::TrimResult t = trimmer.solve(c.condition(), prev ? &*prev : nullptr);
+        if (!t.converged) {
+          throw std::runtime_error("schedule at " + std::to_string(kt) + " kt: " + failure_message(t));
+        }
+        prev = t;
+        j["models"].push_back(linear_json(fdm::linearize(trimmer, t), trimmer, cfg.gross_weight_N));
+      }
+    } else {
+      const fdm::TrimResult t = trimmer.solve(opt->condition());
+      if (!t.converged) {
+        throw std::runtime_error(failure_message(t));
+      }
+      j = linear_json(fdm::linearize(trimmer, t), trimmer, cfg.gross_weight_N);
+    }
+    if (!out->empty()) {
+      const std::filesystem::path p(*out);
+      const std::filesystem::path tmp = p.string() + ".tmp";
+      {
+        std::ofstream f(tmp);
+        if (!f) {
+          throw std::runtime_error(*out + ": cannot write");
+        }
+        f << j.dump(2) << "\n";
+      }
+      std::filesystem::rename(tmp, p);  // nothing half-written is left behind
+    } else {
+      std::cout << j.dump(2) << "\n";
+    }
+    return 0;
+  };
+}
+
+CommandAction add_bench_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("bench", "flight-model steps per second on one core");
+  auto aircraft = std::make_shared<std::string>("data/uh60a");
+  auto steps = std::make_shared<int>(20000);
+  auto json_out = std::make_shared<bool>(false);
+  sub->add_option("--aircraft", *aircraft, "aircraft folder")->check(CLI::ExistingDirectory);
+  sub->add_option("--steps", *steps, "number of 0.01 s steps")->check(CLI::Range(100, 10000000));
+  sub->add_flag("--json", *json_out, "print JSON");
+  return [aircraft, steps, json_out]() {
+    const fdm::AircraftConfig cfg = fdm::load_aircraft(*aircraft);
+    const fdm::Model model(cfg);
+    const fdm::Trimmer trimmer(model);
+    const fdm::TrimResult t = trimmer.solve(fdm::FlightCondition{});
+    // Free flight from the hover trim with the governed rotor; the open-loop
+    // aircraft is unstable, so it restarts from the trim every 5 s.
+    fdm::StateVector x = t.state;
+    const fdm::ModelInputs in = t.inputs;
+    const int restart = 500;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < *steps; ++i) {
+      if (i % restart == 0) {
+        x = t.state;
+      }
+      fdm::step(model, x, in, fdm::default_step_s);
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double>(t1 - t0).count();
+    const double sps = *steps / wall;
+    json j = {{"steps", *steps},
+              {"dt_s", fdm::default_step_s},
+              {"wall_s", wall},
+              {"steps_per_second", sps},
+              {"real_time_factor", sps * fdm::default_step_s},
+              {"segments_per_blade", model.main_rotor().segments()},
+              {"integrator", "rk4"},
+              {"final_state_finite", x.allFinite()}};
+    if (*json_out) {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << sps << " steps/s, " << sps * fdm::default_step_s << " x real time\n";
+    }
+    return 0;
+  };
+}
+
+}  // namespace pilcfd::sim_app

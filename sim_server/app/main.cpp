@@ -1,0 +1,40 @@
+// pilcfd-sim: the flight-dynamics host. Thin: parses the command line and
+// calls the fdm library; every subcommand validates its inputs before work.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <utility>
+#include <vector>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pilcfd-sim: UH-60A flight-dynamics model (trim, linearisation, benchmark)"};
+  app.require_subcommand(1);
+  // The explicit command table.
+  std::vector<std::pair<CLI::App*, pilcfd::sim_app::CommandAction>> commands;
+  const auto add = [&](pilcfd::sim_app::CommandAction (*adder)(CLI::App&)) {
+    const auto before = app.get_subcommands({}).size();
+    auto action = adder(app);
+    commands.emplace_back(app.get_subcommands({}).at(before), std::move(action));
+  };
+  add(&pilcfd::sim_app::add_trim_command);
+  add(&pilcfd::sim_app::add_linearize_command);
+  add(&pilcfd::sim_app::add_bench_command);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [sub, action] : commands) {
+      if (sub->parsed()) {
+        return action();
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "pilcfd-sim: " << e.what() << "\n";
+    return 2;
+  }
+  return 1;
+}

@@ -1,0 +1,240 @@
+#include "fdm/aircraft/aircraft_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "pilcfd/common/config.hpp"
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::fdm {
+
+namespace {
+
+using config::ConfigError;
+using config::Table;
+namespace u = units;
+
+// A CSV named by `key`; TableError is turned into a ConfigError that names
+// the TOML key as well as the table's own file and row.
+CsvData csv_at(const Table& t, const std::string& key) {
+  const auto path = t.file_path(key);
+  try {
+    return read_csv(path);
+  } catch (const TableError& e) {
+    throw t.error(key, e.what());
+  }
+}
+
+template <class F>
+auto table_at(const Table& t, const std::string& key, F&& build) {
+  const CsvData csv = csv_at(t, key);
+  try {
+    return build(csv);
+  } catch (const TableError& e) {
+    throw t.error(key, e.what());
+  }
+}
+
+Table1D column_table(const Table& t, const std::string& key, const std::string& x,
+                     const std::string& y) {
+  return table_at(t, key, [&](const CsvData& csv) { return table_from_columns(csv, x, y); });
+}
+
+// Body-axes position (m) of a point at FS / BL / WL (in) relative to the CG.
+Eigen::Vector3d station(double fs_in, double bl_in, double wl_in, double cg_fs_in, double cg_wl_in) {
+  return Eigen::Vector3d((cg_fs_in - fs_in) * u::m_per_in, bl_in * u::m_per_in,
+                         (cg_wl_in - wl_in) * u::m_per_in);
+}
+
+Eigen::Vector3d read_station(const Table& t, const std::string& prefix, double cg_fs, double cg_wl) {
+  const double fs = t.number(prefix + "fs_in", 0.0, 1000.0);
+  const double bl = t.number_or(prefix + "bl_in", 0.0, -200.0, 200.0);
+  const double wl = t.number(prefix + "wl_in", 0.0, 600.0);
+  return station(fs, bl, wl, cg_fs, cg_wl);
+}
+
+RotorWashTables wash_tables(const Table& t, const std::vector<double>& a1s_axis) {
+  RotorWashTables w;
+  w.normal = table_at(t, "interference_normal_table",
+                      [&](const CsvData& csv) { return table_from_grid(csv, a1s_axis); });
+  w.inplane = table_at(t, "interference_inplane_table",
+                       [&](const CsvData& csv) { return table_from_grid(csv, a1s_axis); });
+  return w;
+}
+
+ControlMixing::Range range(const Table& t, const std::string& channel) {
+  ControlMixing::Range r;
+  r.at_0pct_deg = t.number(channel + "_deg_at_0pct", -45.0, 45.0);
+  r.at_100pct_deg = t.number(channel + "_deg_at_100pct", -45.0, 45.0);
+  return r;
+}
+
+}  // namespace
+
+void set_gross_weight(AircraftConfig& cfg, double weight_N, const std::string& origin) {
+  if (!(weight_N >= cfg.min_weight_N && weight_N <= cfg.max_weight_N)) {
+    std::ostringstream os;
+    os << origin << ": weight " << u::N_to_lbf(weight_N) << " lb out of range ["
+       << u::N_to_lbf(cfg.min_weight_N) << ", " << u::N_to_lbf(cfg.max_weight_N)
+       << "] lb (mass.min_weight_lb .. mass.max_weight_lb of the aircraft)";
+    throw ConfigError(os.str());
+  }
+  cfg.gross_weight_N = weight_N;
+  cfg.body.mass_kg = weight_N / u::g0_mps2;
+}
+
+AircraftConfig load_aircraft(const std::filesystem::path& dir) {
+  const Table root = Table::load(dir / "aircraft.toml");
+  AircraftConfig cfg;
+  cfg.name = root.string("name");
+
+  // Mass first: every station is relative to the CG.
+  const Table mass = root.table("mass");
+  const double weight_lb = mass.number("gross_weight_lb", 5000.0, 40000.0);
+  const double min_lb = mass.number("min_weight_lb", 5000.0, weight_lb);
+  const double max_lb = mass.number("max_weight_lb", weight_lb, 40000.0);
+  const double cg_fs = mass.number("cg_fs_in", 0.0, 1000.0);
+  const double cg_wl = mass.number("cg_wl_in", 0.0, 600.0);
+  const double ixx = mass.number("ixx_slugft2", 100.0, 1e6) * u::kgm2_per_slugft2;
+  const double iyy = mass.number("iyy_slugft2", 100.0, 1e6) * u::kgm2_per_slugft2;
+  const double izz = mass.number("izz_slugft2", 100.0, 1e6) * u::kgm2_per_slugft2;
+  const double ixz = mass.number("ixz_slugft2", -1e5, 1e5) * u::kgm2_per_slugft2;
+  cfg.body.inertia_kgm2 << ixx, 0.0, -ixz, 0.0, iyy, 0.0, -ixz, 0.0, izz;
+  cfg.min_weight_N = u::lbf_to_N(min_lb);
+  cfg.max_weight_N = u::lbf_to_N(max_lb);
+  set_gross_weight(cfg, u::lbf_to_N(weight_lb), root.origin());
+
+  // Main rotor.
+  {
+    const Table t = root.table("main_rotor");
+    MainRotor::Params& p = cfg.main_rotor;
+    t.integer("blades", k_blades, k_blades);
+    p.radius_m = t.number("radius_ft", 1.0, 100.0) * u::m_per_ft;
+    p.chord_m = t.number("chord_ft", 0.1, 10.0) * u::m_per_ft;
+    p.hinge_offset_m = t.number("hinge_offset_ft", 0.0, 10.0) * u::m_per_ft;
+    p.root_cutout_r = t.number("root_cutout_r", 0.0, 0.5);
+    if (p.hinge_offset_m >= p.root_cutout_r * p.radius_m) {
+      throw t.error("hinge_offset_ft", "the hinge must lie inboard of the root cut-out");
+    }
+    p.tip_loss_factor = t.number("tip_loss_factor", 0.8, 1.0);
+    p.drag_increment = t.number("drag_increment", 0.0, 0.05);
+    p.blade_mass_kg = t.number("blade_weight_lb", 1.0, 5000.0) * u::kg_per_lbm;
+    p.blade_first_moment_kgm = t.number("blade_first_moment_slugft", 1.0, 1e5) * u::kg_per_slug * u::m_per_ft;
+    p.blade_flap_inertia_kgm2 = t.number("blade_flap_inertia_slugft2", 1.0, 1e6) * u::kgm2_per_slugft2;
+    p.lag_spring_Nm_per_rad = t.number("lag_spring_ftlb_per_rad", 0.0, 1e7) * u::Nm_per_ftlbf;
+    p.lag_damper_arm_m = t.number("lag_damper_arm_ft", 0.0, 5.0) * u::m_per_ft;
+    cfg.rotor_speed_radps = t.number("rotor_speed_radps", 5.0, 100.0);
+    p.shaft_tilt_rad = u::deg_to_rad(t.number("shaft_tilt_forward_deg", -10.0, 15.0));
+    p.hub_body_m = read_station(t, "hub_", cg_fs, cg_wl);
+    p.swashplate_phase_rad = u::deg_to_rad(t.number("swashplate_phase_deg", -45.0, 45.0));
+    p.segments = static_cast<int>(t.integer("segments", 5, k_max_segments));
+    p.twist_deg = column_table(t, "twist_table", "r_over_R", "twist_deg");
+    p.lag_damper_force_N = column_table(t, "lag_damper_table", "rate_m_per_s", "force_N");
+    const Table a = t.table("airfoil");
+    const auto grid = [](const CsvData& csv) { return table_from_grid(csv); };
+    p.airfoil = Airfoil(table_at(a, "cl_c81_table", grid), table_at(a, "cd_c81_table", grid),
+                        column_table(a, "extension_360_table", "alpha_deg", "cl"),
+                        column_table(a, "extension_360_table", "alpha_deg", "cd"));
+    cfg.inflow.radius_m = p.radius_m;
+    cfg.inflow.min_height_over_radius = t.number("ground_effect_min_height_over_radius", 0.25, 2.0);
+  }
+
+  // Tail rotor.
+  {
+    const Table t = root.table("tail_rotor");
+    TailRotor::Params& p = cfg.tail_rotor;
+    t.integer("blades", 2, 8);
+    p.radius_m = t.number("radius_ft", 0.5, 30.0) * u::m_per_ft;
+    p.solidity = t.number("solidity", 0.01, 0.5);
+    p.lift_slope_per_rad = t.number("lift_slope_per_rad", 2.0, 7.0);
+    p.twist_rad = u::deg_to_rad(t.number("twist_deg", -40.0, 10.0));
+    p.tip_loss_factor = t.number("tip_loss_factor", 0.8, 1.0);
+    p.cant_rad = u::deg_to_rad(t.number("cant_deg", -45.0, 45.0));
+    p.delta3_rad = u::deg_to_rad(t.number("delta3_deg", 0.0, 60.0));
+    p.lock_number = t.number("lock_number", 0.5, 20.0);
+    p.gear_ratio = t.number("gear_ratio", 1.0, 10.0);
+    p.cd0 = t.number("drag_polar_cd0", 0.0, 0.1);
+    p.cd1 = t.number("drag_polar_cd1_per_rad", -1.0, 1.0);
+    p.cd2 = t.number("drag_polar_cd2_per_rad2", 0.0, 5.0);
+    p.blockage_hover = t.number("fin_blockage_hover", 0.5, 1.0);
+    p.blockage_full_speed_mps = t.number("fin_blockage_full_speed_kt", 1.0, 200.0) * u::mps_per_kt;
+    p.inflow_time_constant_s = t.number("inflow_time_constant_s", 0.02, 2.0);
+    p.hub_body_m = read_station(t, "hub_", cg_fs, cg_wl);
+  }
+
+  // Fuselage.
+  {
+    const Table t = root.table("fuselage");
+    Fuselage::Params& p = cfg.fuselage;
+    p.reference_body_m = read_station(t, "reference_", cg_fs, cg_wl);
+    p.fade_speed_mps = t.number("fade_speed_ftps", 1.0, 100.0) * u::m_per_ft;
+    p.drag_ft2 = column_table(t, "alpha_table", "alpha_deg", "drag_over_q_ft2");
+    p.lift_ft2 = column_table(t, "alpha_table", "alpha_deg", "lift_over_q_ft2");
+    p.pitch_ft3 = column_table(t, "alpha_table", "alpha_deg", "pitch_moment_over_q_ft3");
+    p.side_ft2 = column_table(t, "psi_table", "psi_deg", "side_force_over_q_ft2");
+    p.roll_ft3 = column_table(t, "psi_table", "psi_deg", "roll_moment_over_q_ft3");
+    p.yaw_ft3 = column_table(t, "psi_table", "psi_deg", "yaw_moment_over_q_ft3");
+    p.dlift_ft2 = column_table(t, "psi_table", "psi_deg", "delta_lift_over_q_ft2");
+    p.ddrag_ft2 = column_table(t, "abs_psi_table", "abs_psi_deg", "delta_drag_over_q_ft2");
+    p.dpitch_ft3 = column_table(t, "abs_psi_table", "abs_psi_deg", "delta_pitch_moment_over_q_ft3");
+    const auto axis = t.numbers("interference_a1s_columns_deg", -30.0, 30.0, 2, 20);
+    p.wash = wash_tables(t, axis);
+  }
+
+  // Empennage.
+  {
+    Empennage::Params& p = cfg.empennage;
+    const Table s = root.table("stabilator");
+    p.stab_area_m2 = s.number("area_ft2", 1.0, 500.0) * u::m_per_ft * u::m_per_ft;
+    p.stab_body_m = read_station(s, "", cg_fs, cg_wl);
+    p.stab_cl = column_table(s, "table", "alpha_deg", "cl");
+    p.stab_cd = column_table(s, "table", "alpha_deg", "cd");
+    p.stab_downwash_deg =
+        column_table(s, "downwash_table", "alpha_fuselage_deg", "fuselage_downwash_at_stabilator_deg");
+    p.stab_q_ratio = column_table(s, "q_ratio_table", "alpha_deg", "dynamic_pressure_ratio");
+    p.stab_wash = wash_tables(s, s.numbers("interference_a1s_columns_deg", -30.0, 30.0, 2, 20));
+    p.servo_a_s2 = s.number("servo_a_s2", 1e-4, 1.0);
+    p.servo_b_s = s.number("servo_b_s", 1e-3, 5.0);
+    p.servo_rate_limit_degps = s.number("servo_rate_limit_degps", 0.1, 200.0);
+    const Table f = root.table("fin");
+    p.fin_area_m2 = f.number("area_ft2", 1.0, 500.0) * u::m_per_ft * u::m_per_ft;
+    p.fin_body_m = read_station(f, "", cg_fs, cg_wl);
+    p.fin_cy = column_table(f, "table", "beta_deg", "cy");
+    p.fin_cd = column_table(f, "table", "beta_deg", "cd");
+    p.fin_q_ratio = column_table(f, "q_ratio_table", "beta_deg", "dynamic_pressure_ratio");
+    p.fin_sidewash_deg = column_table(f, "sidewash_table", "beta_deg", "fuselage_sidewash_at_fin_deg");
+  }
+
+  // Controls.
+  {
+    const Table t = root.table("controls");
+    ControlMixing::Params& p = cfg.controls;
+    p.collective = range(t, "collective");
+    p.longitudinal = range(t, "longitudinal");
+    p.lateral = range(t, "lateral");
+    p.tail = range(t, "tail");
+    p.collective_to_tail_deg_per_pct = t.number("collective_to_tail_deg_per_pct", -1.0, 1.0);
+  }
+
+  // Engine and drive train.
+  {
+    const Table t = root.table("engine");
+    DriveTrain::Params& p = cfg.drive_train;
+    const MainRotor rotor_for_inertia(cfg.main_rotor);
+    p.inertia_kgm2 = rotor_for_inertia.polar_inertia_kgm2() +
+                     t.number("drive_inertia_slugft2", 0.0, 1e6) * u::kgm2_per_slugft2;
+    p.reference_speed_radps = cfg.rotor_speed_radps;
+    p.engine_time_constant_s = t.number("time_constant_s", 0.05, 10.0);
+    p.kp_Nm_per_radps = t.number("governor_kp_ftlb_per_radps", 0.0, 1e8) * u::Nm_per_ftlbf;
+    p.ki_Nm_per_rad = t.number("governor_ki_ftlb_per_rad", 0.0, 1e8) * u::Nm_per_ftlbf;
+    p.kd_Nm_per_radps2 = t.number("governor_kd_ftlb_per_radps2", 0.0, 1e8) * u::Nm_per_ftlbf;
+    p.max_power_W = t.number("max_power_hp", 100.0, 20000.0) * u::W_per_hp;
+    p.tail_gear_ratio = cfg.tail_rotor.gear_ratio;
+    p.constant_speed = t.boolean("constant_speed");
+  }
+
+  root.finish();
+  return cfg;
+}
+
+}  // namespace pilcfd::fdm

@@ -1,0 +1,46 @@
+#pragma once
+// The aircraft as the flight model needs it: every component's Params,
+// read from <dir>/aircraft.toml and the CSV tables it names. The TOML keeps
+// the data set's units in its key names (radius_ft, chord_ft, ...); the
+// conversion to SI happens here, once. Unknown keys, values out of range,
+// missing or malformed tables are refused (ConfigError / TableError naming
+// the file, the key or row, and the allowed range) before any work starts.
+
+#include <filesystem>
+#include <string>
+
+#include "fdm/airframe/empennage.hpp"
+#include "fdm/airframe/fuselage.hpp"
+#include "fdm/body/rigid_body.hpp"
+#include "fdm/controls/mixing.hpp"
+#include "fdm/engine/drive_train.hpp"
+#include "fdm/inflow/pitt_peters.hpp"
+#include "fdm/rotor/main_rotor.hpp"
+#include "fdm/tail_rotor/tail_rotor.hpp"
+
+namespace pilcfd::fdm {
+
+struct AircraftConfig {
+  std::string name;
+  MainRotor::Params main_rotor;
+  double rotor_speed_radps = 27.0;
+  PittPeters::Params inflow;
+  TailRotor::Params tail_rotor;
+  Fuselage::Params fuselage;
+  Empennage::Params empennage;
+  DriveTrain::Params drive_train;
+  RigidBody::Params body;
+  ControlMixing::Params controls;
+  double gross_weight_N = 0.0;
+  double min_weight_N = 0.0;  // allowed range for a weight override
+  double max_weight_N = 0.0;
+};
+
+// Loads <dir>/aircraft.toml. Throws pilcfd::config::ConfigError.
+AircraftConfig load_aircraft(const std::filesystem::path& dir);
+
+// Same aircraft at another gross weight (inertias kept); throws
+// ConfigError naming the allowed range when out of it.
+void set_gross_weight(AircraftConfig& cfg, double weight_N, const std::string& origin);
+
+}  // namespace pilcfd::fdm

@@ -1,0 +1,111 @@
+#pragma once
+// The flight-model executive: the one place where the components are wired,
+// in this fixed order (spec fdm.md), each filled through its Inputs struct:
+//
+//   1 atmosphere      density, speed of sound, wind at the CG altitude
+//   2 control mixing  % -> blade pitch; everything downstream needs pitch
+//   3 main rotor aero blade-element loads with the current inflow states;
+//                     gives C_T and the harmonic loads the inflow needs
+//   4 inflow          Pitt-Peters derivatives from those loads, ground effect
+//   5 tail rotor      thrust / torque (its torque is needed by the drive train)
+//   6 fuselage        with the rotor wash of 3/4 (mean inflow, skew, flapping)
+//   7 empennage       stabilator (schedule, servo) and fin, same wash rule
+//   8 drive train     dOmega/dt from the engine and both rotor torques; must
+//                     precede the blade dynamics, which feel dOmega/dt
+//   3b rotor dynamics blade flap / lag accelerations and the hub loads
+//   9 rigid body      sums all loads, gravity, quaternion kinematics
+//
+// derivative() is pure: state, inputs -> state derivative (and optionally the
+// diagnostics of that evaluation). Nothing here reads a clock; integration
+// lives in integrator.hpp.
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "fdm/aircraft/aircraft_config.hpp"
+#include "fdm/aircraft/state.hpp"
+#include "fdm/atmosphere/atmosphere.hpp"
+
+namespace pilcfd::fdm {
+
+enum class InflowSource {
+  pitt_peters,          // uncoupled: Pitt-Peters, ground effect, interference tables
+  airwake,              // one-way: as pitt_peters, plus the external velocities
+  external,             // fully coupled: the external velocities are the whole inflow and wash
+};
+
+// Air velocities (body axes, m/s) supplied from outside: the CFD (coupled)
+// or the airwake database (one-way). Each is the velocity of the air itself.
+struct ExternalFlow {
+  std::vector<Eigen::Vector3d> segments;  // blade-major, k_blades x segments; empty: none
+  Eigen::Vector3d fuselage = Eigen::Vector3d::Zero();
+  Eigen::Vector3d stabilator = Eigen::Vector3d::Zero();
+  Eigen::Vector3d fin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tail_rotor_hub = Eigen::Vector3d::Zero();
+};
+
+struct ModelInputs {
+  ControlsPct controls;
+  double origin_altitude_m = 0.0;          // altitude of the NED origin
+  std::optional<double> ground_altitude_m; // flat ground for the ground effect; none: OGE
+  std::optional<double> density_altitude_m;
+  double temperature_offset_K = 0.0;
+  Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();
+  InflowSource inflow_source = InflowSource::pitt_peters;
+  const ExternalFlow* external = nullptr;
+  bool freeze_body = false;  // rotor turns, body held (trim, freeze phase)
+  bool want_segments = false;
+};
+
+struct Diagnostics {
+  RigidBody::Outputs body;
+  MainRotor::Aero rotor_aero;
+  MainRotor::Dynamics rotor;
+  TailRotor::Outputs tail;
+  Fuselage::Outputs fuselage;
+  Empennage::Outputs empennage;
+  DriveTrain::Outputs drive;
+  PittPeters::Outputs inflow;
+  Atmosphere::Outputs atmosphere;
+  BladePitch pitch;
+  double a0_rad = 0.0, a1s_rad = 0.0, b1s_rad = 0.0;  // multiblade coordinates
+  double mean_induced_velocity_mps = 0.0;             // k_G lambda0 Omega R
+  double airspeed_mps = 0.0;
+  Eigen::Vector3d total_force_body_N = Eigen::Vector3d::Zero();   // without gravity
+  Eigen::Vector3d total_moment_body_Nm = Eigen::Vector3d::Zero(); // about the CG
+};
+
+class Model {
+ public:
+  explicit Model(AircraftConfig cfg);
+
+  StateVector derivative(const StateVector& x, const ModelInputs& in, Diagnostics* diag = nullptr) const;
+  // After each step: unit quaternion, azimuth wrapped to [0, 2 pi).
+  void normalize(StateVector& x) const;
+
+  // A state at rest in the air: given body velocity and Euler attitude,
+  // rotor at its reference speed with small coning, inflow from momentum
+  // theory at the weight, engine and governor matching hover-ish torque.
+  StateVector initial_state(const Eigen::Vector3d& velocity_body_mps, double roll_rad, double pitch_rad,
+                            double yaw_rad, double altitude_m, const ModelInputs& in) const;
+
+  const AircraftConfig& config() const { return m_cfg; }
+  const MainRotor& main_rotor() const { return m_rotor; }
+  const TailRotor& tail_rotor() const { return m_tail; }
+  const DriveTrain& drive_train() const { return m_drive; }
+
+ private:
+  AircraftConfig m_cfg;
+  Atmosphere m_atmosphere;
+  ControlMixing m_mixing;
+  MainRotor m_rotor;
+  PittPeters m_inflow;
+  TailRotor m_tail;
+  Fuselage m_fuselage;
+  Empennage m_empennage;
+  DriveTrain m_drive;
+  RigidBody m_body;
+};
+
+}  // namespace pilcfd::fdm

@@ -1,0 +1,29 @@
+#include "fdm/controls/mixing.hpp"
+
+#include <algorithm>
+
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::fdm {
+
+namespace {
+double map(const ControlMixing::Range& r, double pct) {
+  return units::deg_to_rad(r.at_0pct_deg + (r.at_100pct_deg - r.at_0pct_deg) * pct / 100.0);
+}
+}  // namespace
+
+BladePitch ControlMixing::evaluate(const Inputs& in) const {
+  BladePitch out;
+  out.clamped_pct.lateral = std::clamp(in.lateral, 0.0, 100.0);
+  out.clamped_pct.longitudinal = std::clamp(in.longitudinal, 0.0, 100.0);
+  out.clamped_pct.collective = std::clamp(in.collective, 0.0, 100.0);
+  out.clamped_pct.pedal = std::clamp(in.pedal, 0.0, 100.0);
+  out.theta0_rad = map(m_p.collective, out.clamped_pct.collective);
+  out.theta1s_rad = map(m_p.longitudinal, out.clamped_pct.longitudinal);
+  out.theta1c_rad = map(m_p.lateral, out.clamped_pct.lateral);
+  out.tail_rad = map(m_p.tail, out.clamped_pct.pedal) +
+                 units::deg_to_rad(m_p.collective_to_tail_deg_per_pct * out.clamped_pct.collective);
+  return out;
+}
+
+}  // namespace pilcfd::fdm

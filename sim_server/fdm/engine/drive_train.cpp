@@ -1,0 +1,25 @@
+#include "fdm/engine/drive_train.hpp"
+
+#include <algorithm>
+
+namespace pilcfd::fdm {
+
+DriveTrain::Outputs DriveTrain::evaluate(const Inputs& in) const {
+  Outputs out;
+  out.required_torque_Nm = in.main_rotor_torque_Nm + m_p.tail_gear_ratio * in.tail_rotor_torque_Nm;
+  if (m_p.constant_speed) {
+    return out;  // Omega held, engine torque and governor states frozen
+  }
+  out.omega_dot_radps2 = (in.engine_torque_Nm - out.required_torque_Nm) / m_p.inertia_kgm2;
+  const double e = m_p.reference_speed_radps - in.omega_radps;
+  const double q_max = m_p.max_power_W / m_p.reference_speed_radps;
+  const double q_raw =
+      m_p.kp_Nm_per_radps * e + m_p.ki_Nm_per_rad * in.governor_integral_rad - m_p.kd_Nm_per_radps2 * out.omega_dot_radps2;
+  const double q_cmd = std::clamp(q_raw, 0.0, q_max);
+  const bool limited = q_cmd != q_raw;
+  out.governor_integral_dot_radps = (limited && ((q_raw > q_max && e > 0.0) || (q_raw < 0.0 && e < 0.0))) ? 0.0 : e;
+  out.engine_torque_dot_Nmps = (q_cmd - in.engine_torque_Nm) / m_p.engine_time_constant_s;
+  return out;
+}
+
+}  // namespace pilcfd::fdm

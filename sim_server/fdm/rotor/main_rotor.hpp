@@ -1,0 +1,164 @@
+#pragma once
+// Component 3: articulated main rotor, blade element, individual blades.
+//
+// Frames and angles: see fdm/core/frames.hpp. Each of the 4 blades is a rigid
+// line of mass (mass m, first moment S and flap inertia I about the hinge)
+// on coincident flap and lag hinges at offset e; flap beta positive up, lag
+// delta positive toward the trailing edge (a lagging blade).
+//
+// Blade dynamics (derived for this model by virtual work on the line blade,
+// position e y_r + rho s(beta, delta), in the rotating frame that turns at
+// Omega about z_r and is carried by the body rates omega_b):
+//   for q in {beta, delta}, s_q = ds/dq (s_beta and s_delta are orthogonal,
+//   |s_beta| = 1, |s_delta| = cos beta):
+//   I s_q . s'' = Q_q - S s_q . (a_H - g) - I s_q . (alpha_f x s + w x (w x s) + 2 w x s')
+//   w = omega_b + Omega z_r, alpha_f = Omega' z_r + Omega omega_b x z_r,
+//   a_H = alpha_f x (e y_r) + w x (w x e y_r) (hinge acceleration; the hub's
+//   translational and the body's angular accelerations are neglected in the
+//   blade equations, their blade mass being carried by the rigid body),
+//   Q_q = sum over segments of rho s_q . F_aero, and for lag also the spring
+//   -K delta and the damper -arm F_damper(arm delta').
+// In vacuum this gives the flap frequency sqrt(1 + e S / I) and the lag
+// frequency sqrt(e S / I + K / (I Omega^2)) per rev; nothing imposes them.
+//
+// Section aerodynamics (spec fdm.md component 3), per segment:
+//   W = air velocity - segment velocity (rotating frame), in blade axes
+//   U_T = W . x_b (toward the trailing edge), U_P = -W . z_b (down through the
+//   disk), U_R = W . s (outward); phi = atan2(U_P, U_T); because U_P is
+//   positive down, the inflow reduces the angle of attack: alpha = theta - phi
+//   (the spec's "pitch + atan2" holds for U_P measured up; the sign here is
+//   checked by the hover thrust and torque tests).
+//   q = 0.5 rho (U_T^2 + U_P^2) c, F_P = q (cl cos phi - cd sin phi) along
+//   z_b, F_T = q (cl sin phi + cd cos phi) along x_b, F_R = q cd U_R / U_n
+//   along s; yawed flow: cd is divided by cos(gamma), gamma = atan(U_R/U_T),
+//   |gamma| <= 60 deg, Mach from U_n. Lift is zero outboard of B R.
+// Hub loads: the hinge shear of each blade (aerodynamic force minus the
+// blade's inertial force m a_cm, without gravity, which the rigid body's
+// weight carries) and the lag hinge moment, summed over the blades.
+//
+// Inflow convention: lambda(r, psi) = k_G lambda0 + r (lambda1s sin psi +
+// lambda1c cos psi), positive down through the disk, non-dimensional on
+// Omega R; the air then moves at -lambda Omega R along z_r.
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "fdm/controls/mixing.hpp"
+#include "fdm/core/table.hpp"
+#include "fdm/rotor/airfoil.hpp"
+
+namespace pilcfd::fdm {
+
+inline constexpr int k_blades = 4;
+inline constexpr int k_max_segments = 40;
+
+struct BladeState {
+  double beta_rad = 0.0;
+  double beta_dot_radps = 0.0;
+  double delta_rad = 0.0;
+  double delta_dot_radps = 0.0;
+};
+
+// One blade segment as the coupling needs it (coupling.md).
+struct SegmentSample {
+  double r_over_R = 0.0;
+  double azimuth_rad = 0.0;
+  Eigen::Vector3d position_rotating_m;  // relative to the hub, rotating frame
+  Eigen::Vector3d position_shaft_m;     // relative to the hub, shaft frame
+  Eigen::Vector3d position_body_m;      // relative to the CG, body frame
+  Eigen::Vector3d force_body_N;         // aerodynamic force of the air on the blade segment
+};
+
+class MainRotor {
+ public:
+  struct Params {
+    double radius_m = 0.0;
+    double chord_m = 0.0;
+    double hinge_offset_m = 0.0;
+    double root_cutout_r = 0.13;     // r/R where the aerodynamic blade starts
+    double tip_loss_factor = 0.97;   // B
+    double drag_increment = 0.0;     // added to the section cd
+    double blade_mass_kg = 0.0;
+    double blade_first_moment_kgm = 0.0;   // about the hinge
+    double blade_flap_inertia_kgm2 = 0.0;  // about the hinge
+    double lag_spring_Nm_per_rad = 0.0;
+    double lag_damper_arm_m = 0.0;  // damper stroke = arm * lag angle
+    double shaft_tilt_rad = 0.0;    // forward
+    Eigen::Vector3d hub_body_m = Eigen::Vector3d::Zero();  // hub relative to CG, body frame
+    double swashplate_phase_rad = 0.0;
+    int segments = 10;
+    Table1D twist_deg;         // vs r/R
+    Table1D lag_damper_force_N;  // vs stroke rate m/s (>= 0; odd function)
+    Airfoil airfoil;
+  };
+
+  struct Inputs {
+    double azimuth_rad = 0.0;  // of blade 0; blade k leads by k * 90 deg
+    double omega_radps = 0.0;
+    double omega_dot_radps2 = 0.0;  // from the drive train (dynamics only)
+    std::array<BladeState, k_blades> blades{};
+    BladePitch pitch;
+    Eigen::Vector3d hub_velocity_air_body_mps = Eigen::Vector3d::Zero();  // hub velocity minus steady wind
+    Eigen::Vector3d omega_body_radps = Eigen::Vector3d::Zero();
+    Eigen::Vector3d gravity_body_mps2 = Eigen::Vector3d::Zero();
+    double density_kgpm3 = 1.225;
+    double speed_of_sound_mps = 340.3;
+    // Inflow model contribution (Pitt-Peters); off in fully coupled mode.
+    bool use_inflow_model = true;
+    double lambda0 = 0.0;
+    double lambda1s = 0.0;
+    double lambda1c = 0.0;
+    double ground_effect_factor = 1.0;  // applied to lambda0
+    // External air velocity at each segment, body axes, m/s, blade-major
+    // (index blade * segments + segment); null when none (CFD or airwake fill it).
+    const Eigen::Vector3d* external_air_velocity_body_mps = nullptr;
+    bool want_segments = false;  // fill Aero::segments (for the coupling)
+  };
+
+  // Aerodynamic pass: everything that needs no accelerations.
+  struct Aero {
+    std::array<double, k_blades> q_beta_Nm{};
+    std::array<double, k_blades> q_delta_Nm{};
+    std::array<Eigen::Vector3d, k_blades> force_rotating_N{};  // per blade, its rotating frame
+    double thrust_N = 0.0;     // along the shaft, up
+    double ct = 0.0;           // thrust / (rho A (Omega R)^2)
+    double c1s = 0.0;          // first-harmonic thrust moments (Pitt-Peters loads), hub axes
+    double c1c = 0.0;
+    double torque_Nm = 0.0;    // aerodynamic torque against the rotation
+    std::array<SegmentSample, k_blades * k_max_segments> segments{};
+    int segment_count = 0;
+  };
+
+  struct Dynamics {
+    std::array<double, k_blades> beta_ddot_radps2{};
+    std::array<double, k_blades> delta_ddot_radps2{};
+    Eigen::Vector3d force_body_N = Eigen::Vector3d::Zero();   // on the airframe
+    Eigen::Vector3d moment_body_Nm = Eigen::Vector3d::Zero(); // about the CG
+    double hub_torque_Nm = 0.0;  // torque the shaft must supply (from the hub loads)
+  };
+
+  explicit MainRotor(Params p);
+
+  Aero aerodynamics(const Inputs& in) const;
+  Dynamics dynamics(const Inputs& in, const Aero& aero) const;
+
+  const Params& params() const { return m_p; }
+  double disk_area_m2() const;
+  double solidity() const;
+  double polar_inertia_kgm2() const;  // of the blades about the shaft
+  int segments() const { return m_p.segments; }
+  double segment_r(int k) const { return m_seg_r[static_cast<std::size_t>(k)]; }
+  // Multiblade flap coordinates: beta = a0 - a1s cos psi - b1s sin psi.
+  static void flapping(const Inputs& in, double& a0, double& a1s, double& b1s);
+
+ private:
+  Params m_p;
+  std::vector<double> m_seg_r;       // r/R at the segment's area centre
+  std::vector<double> m_seg_rho_m;   // distance from the hinge
+  std::vector<double> m_seg_dr_m;    // span width
+  std::vector<double> m_seg_twist_rad;
+  std::vector<double> m_seg_lift_fraction;  // tip loss
+};
+
+}  // namespace pilcfd::fdm
