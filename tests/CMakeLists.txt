@@ -27,3 +27,7 @@ foreach(component NET:net SIM:sim_server CFD:cfd_cluster COCKPIT:cockpit_bridge)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# The controller's tests; they join tests/sim_server/ once that folder has its own list.
+if(PILCFD_ENABLE_SIM)
+  add_subdirectory(sim_server/control)
+endif()
