@@ -18,3 +18,17 @@ target_include_directories(pilcfd_cfd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pilcfd_cfd_core PUBLIC pilcfd::common PRIVATE nanoflann::nanoflann pilcfd_warnings)
 target_compile_options(pilcfd_cfd_core PRIVATE $<$<CONFIG:Release>:-O3 -march=native>)
 
+add_library(pilcfd_cfd_parallel STATIC parallel/mpi_comm.cpp parallel/hypre_poisson.cpp)
+add_library(pilcfd::cfd_parallel ALIAS pilcfd_cfd_parallel)
+target_link_libraries(pilcfd_cfd_parallel PUBLIC pilcfd_cfd_core MPI::MPI_CXX HYPRE::HYPRE PRIVATE pilcfd_warnings)
+
+add_library(pilcfd_cfd_io STATIC io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/airwake_hdf5.cpp)
+add_library(pilcfd::cfd_io ALIAS pilcfd_cfd_io)
+target_link_libraries(pilcfd_cfd_io PUBLIC pilcfd_cfd_parallel PRIVATE HDF5::HDF5 pilcfd_warnings)
+
+add_library(pilcfd_cfd_app STATIC app/case_config.cpp app/solver_run.cpp)
+add_library(pilcfd::cfd_app ALIAS pilcfd_cfd_app)
+target_link_libraries(pilcfd_cfd_app PUBLIC pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
+
+add_executable(pilcfd-cfd-solver app/main.cpp)
+target_link_libraries(pilcfd-cfd-solver PRIVATE pilcfd_cfd_app CLI11::CLI11 pilcfd_warnings)

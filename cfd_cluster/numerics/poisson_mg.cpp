@@ -184,6 +184,31 @@ void MultigridPoisson::build_coefficients(Level& L) {
         L.inv_diag(i, j, k) = (fl && D > 0.0) ? 1.0 / D : 0.0;
         if (fl) ++L.fluid_cells;
       }
+  // Separable when every owned cell is fluid and every face is open (the
+  // face areas equal the products of widths).
+  bool sep = L.fluid_cells == 1LL * n[0] * n[1] * n[2];
+  for (int d = 0; d < 3 && sep; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+    for (int k = 0; k < n[2] + (d == 2) && sep; ++k)
+      for (int j = 0; j < n[1] + (d == 1) && sep; ++j)
+        for (int i = 0; i < n[0] + (d == 0); ++i) {
+          const int idx[3] = {i, j, k};
+          const double full = ax[static_cast<std::size_t>(d1)].width(idx[d1]) * ax[static_cast<std::size_t>(d2)].width(idx[d2]);
+          if (std::fabs(L.area[du](i, j, k) - full) > 1e-12 * full) { sep = false; break; }
+        }
+  }
+  L.separable = sep;
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    L.w[du].assign(static_cast<std::size_t>(n[du] + 2), 0.0);
+    L.gi[du].assign(static_cast<std::size_t>(n[du] + 2), 0.0);
+    for (int i = -1; i <= n[du]; ++i) L.w[du][static_cast<std::size_t>(i + 1)] = ax[du].width(i);
+    for (int i = 0; i <= n[du]; ++i) {
+      const bool bnd = (i == 0 && m_physical[du][0]) || (i == n[du] && m_physical[du][1]);
+      L.gi[du][static_cast<std::size_t>(i + 1)] = bnd ? 0.0 : 1.0 / ax[du].centre_distance(i);
+    }
+  }
 }
 
 void MultigridPoisson::fill_ghosts(Level& L, Field3& f) {
@@ -212,6 +237,12 @@ void MultigridPoisson::fill_ghosts(Level& L, Field3& f) {
 }
 
 void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out) {
+  if (L.separable) apply_impl<true>(L, p, out);
+  else apply_impl<false>(L, p, out);
+}
+
+template <bool kSep>
+void MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) {
   const auto& n = L.n;
   const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
   const double* P = p.data();
@@ -220,13 +251,24 @@ void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out)
   const double* cz = L.coef[2].data();
   const double* D = L.diag.data();
   double* O = out.data();
+  const double* wx = L.w[0].data() + 1;
+  const double* gx = L.gi[0].data() + 1;
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j) {
       const std::size_t b = p.index(0, j, k);
+      const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
+      const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
+      const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
+      const double ayz = wy * wz;
       for (int i = 0; i < n[0]; ++i) {
         const std::size_t c = b + static_cast<std::size_t>(i);
-        O[c] = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
-               cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
+        if constexpr (kSep) {
+          O[c] = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
+                 wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz])) - D[c] * P[c];
+        } else {
+          O[c] = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
+                 cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
+        }
       }
     }
 }
@@ -234,6 +276,12 @@ void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out)
 void MultigridPoisson::apply(const Field3& p, Field3& out) const { apply_level(m_levels[0], p, out); }
 
 void MultigridPoisson::smooth(Level& L, int sweeps) {
+  if (L.separable) smooth_impl<true>(L, sweeps);
+  else smooth_impl<false>(L, sweeps);
+}
+
+template <bool kSep>
+void MultigridPoisson::smooth_impl(Level& L, int sweeps) {
   const auto& n = L.n;
   Field3& p = L.p;
   const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
@@ -242,6 +290,8 @@ void MultigridPoisson::smooth(Level& L, int sweeps) {
   const double* cz = L.coef[2].data();
   const double* iD = L.inv_diag.data();
   const double* R = L.r.data();
+  const double* wx = L.w[0].data() + 1;
+  const double* gx = L.gi[0].data() + 1;
   for (int s = 0; s < sweeps; ++s) {
     for (int colour = 0; colour < 2; ++colour) {
       double* P = p.data();
@@ -249,10 +299,20 @@ void MultigridPoisson::smooth(Level& L, int sweeps) {
         for (int j = 0; j < n[1]; ++j) {
           const std::size_t b = p.index(0, j, k);
           const int parity = (L.off[0] + L.off[1] + j + L.off[2] + k + colour) & 1;
+          const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
+          const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
+          const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
+          const double ayz = wy * wz;
           for (int i = parity; i < n[0]; i += 2) {
             const std::size_t c = b + static_cast<std::size_t>(i);
-            const double nb = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
-                              cz[c] * P[c - sz] + cz[c + sz] * P[c + sz];
+            double nb;
+            if constexpr (kSep) {
+              nb = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
+                   wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz]));
+            } else {
+              nb = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
+                   cz[c] * P[c - sz] + cz[c + sz] * P[c + sz];
+            }
             P[c] = (nb - R[c]) * iD[c];
           }
         }
@@ -278,28 +338,37 @@ double MultigridPoisson::fluid_norm(const Level& L, const Field3& f) const {
   double s = 0.0;
   const auto& n = L.n;
   for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-        if (L.inv_diag(i, j, k) != 0.0) s += f(i, j, k) * f(i, j, k);
+    for (int j = 0; j < n[1]; ++j) {
+      const std::size_t b = f.index(0, j, k);
+      const double* F = f.data() + b;
+      const double* iD = L.inv_diag.data() + b;
+      for (int i = 0; i < n[0]; ++i) s += iD[i] != 0.0 ? F[i] * F[i] : 0.0;
+    }
   return std::sqrt(m_comm.sum(s));
 }
 
 void MultigridPoisson::remove_mean(Level& L, Field3& f) {
   double s = 0.0;
-  long long c = 0;
   const auto& n = L.n;
   for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i)
-        if (L.inv_diag(i, j, k) != 0.0) { s += f(i, j, k); ++c; }
+    for (int j = 0; j < n[1]; ++j) {
+      const std::size_t b = f.index(0, j, k);
+      const double* F = f.data() + b;
+      const double* iD = L.inv_diag.data() + b;
+      for (int i = 0; i < n[0]; ++i) s += iD[i] != 0.0 ? F[i] : 0.0;
+    }
   s = m_comm.sum(s);
-  c = m_comm.sum(c);
+  const long long c = m_comm.sum(L.fluid_cells);
   if (c == 0) return;
   const double mean = s / static_cast<double>(c);
   for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
+    for (int j = 0; j < n[1]; ++j) {
+      const std::size_t b = f.index(0, j, k);
+      double* F = f.data() + b;
+      const double* iD = L.inv_diag.data() + b;
       for (int i = 0; i < n[0]; ++i)
-        if (L.inv_diag(i, j, k) != 0.0) f(i, j, k) -= mean;
+        if (iD[i] != 0.0) F[i] -= mean;
+    }
 }
 
 void MultigridPoisson::coarse_solve(Level& L) {
@@ -402,14 +471,12 @@ void MultigridPoisson::vcycle(int l) {
 
 PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles) {
   Level& L = m_levels[0];
-  const auto& n = L.n;
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) {
-        const bool fl = L.inv_diag(i, j, k) != 0.0;
-        L.r(i, j, k) = fl ? rhs(i, j, k) : 0.0;
-        L.p(i, j, k) = fl ? p(i, j, k) : 0.0;
-      }
+  if (p.ghost() != kG || rhs.ghost() != kG || p.size() != L.p.size() || rhs.size() != L.r.size())
+    throw std::invalid_argument("MultigridPoisson::solve: p and rhs need the block's shape with ghost width 1");
+  // Same layout as the level arrays: plain copies. Solid cells hold zeros in
+  // both (the operator never writes them).
+  L.r.raw() = rhs.raw();
+  L.p.raw() = p.raw();
   if (m_singular) remove_mean(L, L.r);
   fill_ghosts(L, L.p);
   const double bnorm = fluid_norm(L, L.r);
@@ -429,11 +496,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
       fill_ghosts(L, L.p);
     }
   }
-  for (std::size_t m = 0; m < p.size(); ++m) p.raw()[m] = 0.0;
-  if (p.ghost() < kG) throw std::invalid_argument("MultigridPoisson::solve: p needs ghost width >= 1");
-  for (int k = -kG; k < n[2] + kG; ++k)
-    for (int j = -kG; j < n[1] + kG; ++j)
-      for (int i = -kG; i < n[0] + kG; ++i) p(i, j, k) = L.p(i, j, k);
+  p.raw() = L.p.raw();
   return out;
 }
 

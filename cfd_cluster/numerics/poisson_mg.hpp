@@ -58,6 +58,10 @@ class MultigridPoisson {
 
   // out = A p on owned cells (p's ghosts must be filled).
   void apply(const Field3& p, Field3& out) const;
+  // Level-0 operator, for the hypre cross-check: a_f on the low face of
+  // each cell along d (index n = the high face of the last cell), and D.
+  const Field3& coefficient(int d) const { return m_levels[0].coef[static_cast<std::size_t>(d)]; }
+  const Field3& diagonal() const { return m_levels[0].diag; }
   int levels() const { return static_cast<int>(m_levels.size()); }
   bool singular() const { return m_singular; }
   std::array<int, 3> level_cells(int l) const { return m_levels[static_cast<std::size_t>(l)].n; }
@@ -75,6 +79,12 @@ class MultigridPoisson {
     Field3 inv_diag;
     std::vector<unsigned char> fluid;  // per owned cell
     long long fluid_cells = 0;
+    // Separable fast path (no blocked face in this rank's level): a_f are
+    // products of 1-D factors, a_x = w_y w_z gx, with w the cell widths and
+    // gx = 1 / centre distance (0 on the domain boundary). Indexed by local
+    // index + 1.
+    bool separable = false;
+    std::array<std::vector<double>, 3> w, gi;
   };
 
   void build_coefficients(Level& L);
@@ -86,6 +96,8 @@ class MultigridPoisson {
   double fluid_norm(const Level& L, const Field3& f) const;
   void remove_mean(Level& L, Field3& f);
   static void apply_level(const Level& L, const Field3& p, Field3& out);
+  template <bool kSep> static void apply_impl(const Level& L, const Field3& p, Field3& out);
+  template <bool kSep> void smooth_impl(Level& L, int sweeps);
 
   BlockComm& m_comm;
   MgSettings m_settings;

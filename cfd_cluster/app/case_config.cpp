@@ -1,0 +1,276 @@
+#include "app/case_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "grid/axis.hpp"
+#include "pilcfd/common/config.hpp"
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::cfd {
+namespace {
+
+using config::Table;
+using units::ft_to_m;
+
+std::array<double, 3> vec3_ft(const Table& t, const std::string& key, double lo = -1e6, double hi = 1e6) {
+  const auto v = t.numbers(key, lo, hi, 3, 3);
+  return {ft_to_m(v[0]), ft_to_m(v[1]), ft_to_m(v[2])};
+}
+
+Surface surface(const Table& t, const std::string& fallback) {
+  return t.choice_or("surface", fallback, {"no_slip", "slip"}) == "slip" ? Surface::slip : Surface::no_slip;
+}
+
+BoundaryKind boundary(const Table& t, const std::string& key) {
+  const auto s = t.choice(key, {"inflow", "outflow", "slip", "no_slip", "periodic"});
+  if (s == "inflow") return BoundaryKind::inflow;
+  if (s == "outflow") return BoundaryKind::outflow;
+  if (s == "slip") return BoundaryKind::slip;
+  if (s == "no_slip") return BoundaryKind::no_slip;
+  return BoundaryKind::periodic;
+}
+
+double available_memory_gb() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0.0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb / (1024.0 * 1024.0);
+  return 16.0;
+}
+
+}  // namespace
+
+double bytes_per_cell() {
+  // Velocity, its stage copy, right-hand side, forces (12 doubles), flux
+  // scratch, pressure and divergence (3), masks (~0.6); multigrid level 0
+  // (11 doubles) and its coarser levels (+1/7); ghost layers (~10 % at the
+  // benchmark size).
+  return 8.0 * (15.0 + 0.6 + 11.0 * 8.0 / 7.0) * 1.1;
+}
+
+double momentum_vh_mps(const CaseConfig& c) {
+  const double A = units::pi * c.disk.radius_m * c.disk.radius_m;
+  return std::sqrt(c.disk.thrust_N / (2.0 * c.flow.density_kgpm3 * A));
+}
+
+CaseConfig load_case(const std::filesystem::path& file) {
+  Table root = Table::load(file);
+  CaseConfig c;
+  c.file = file;
+  // Sections owned by the flight side / the launcher.
+  for (const char* k : {"name", "description", "aircraft", "controller", "phases", "coupling", "pacing", "checks",
+                        "trim", "output"})
+    if (root.has(k)) root.mark_used(k);
+
+  // [environment]
+  const Table env = root.table("environment");
+  c.flow.density_kgpm3 = env.number_or("density_kgpm3", 1.225, 0.5, 1.5);
+  c.flow.nu_m2ps = env.number_or("kinematic_viscosity_m2ps", 1.5e-5, 0.0, 10.0);
+  const double wind_mps = units::kt_to_mps(env.number_or("wind_speed_kt", 0.0, 0.0, 100.0));
+  const double wod = units::deg_to_rad(env.number_or("wind_over_deck_deg", 0.0, -180.0, 180.0));
+  for (const char* k : {"density_altitude_ft", "origin_lat_deg", "origin_lon_deg", "origin_alt_m"})
+    if (env.has(k)) env.mark_used(k);  // flight side / image generator
+  // Wind from the bow direction (North) turned by the wind-over-deck angle
+  // toward starboard (East): it blows toward (cos, -sin) in CFD x, y.
+  c.bc.wind_mps = {wind_mps * std::cos(wod), -wind_mps * std::sin(wod), 0.0};
+
+  // [cfd.grid]
+  const Table cfd = root.table("cfd");
+  const Table grid = cfd.table("grid");
+  if (grid.has("nodes_file")) {
+    const auto ax = read_node_file(grid.file_path("nodes_file"));
+    for (int d = 0; d < 3; ++d) c.faces[static_cast<std::size_t>(d)] = ax[static_cast<std::size_t>(d)];
+  } else {
+    const auto lo = vec3_ft(grid, "domain_min_ft"), hi = vec3_ft(grid, "domain_max_ft");
+    const auto clo = vec3_ft(grid, "core_min_ft"), chi = vec3_ft(grid, "core_max_ft");
+    const double h = ft_to_m(grid.number("core_spacing_ft", 0.05, 100.0));
+    const double ratio = grid.number_or("max_stretch_ratio", 1.1, 1.0, 1.1);
+    for (int d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      if (clo[du] < lo[du] - 1e-9 || !(clo[du] < chi[du]) || chi[du] > hi[du] + 1e-9)
+        throw grid.error("core_min_ft", "need domain_min <= core_min < core_max <= domain_max on every axis");
+      c.faces[du] = stretched_axis(AxisSpec{lo[du], hi[du], clo[du], chi[du], h, ratio});
+    }
+  }
+  c.min_spacing_m = 1e300;
+  for (const auto& f : c.faces)
+    for (std::size_t i = 1; i < f.size(); ++i) c.min_spacing_m = std::min(c.min_spacing_m, f[i] - f[i - 1]);
+
+  // [cfd.numerics]
+  const Table num = cfd.table("numerics");
+  c.dt_s = num.number("dt_s", 1e-5, 1.0);
+  c.steps = num.integer_or("steps", 10, 0, 100000000);
+  c.flow.rk_stages = static_cast<int>(num.integer_or("rk_stages", 3, 2, 3));
+  num.choice_or("convection", "upwind5", {"upwind5"});
+  c.poisson = num.choice_or("poisson_solver", "multigrid", {"multigrid", "hypre_pfmg"}) == "multigrid"
+                  ? PoissonSolverKind::multigrid
+                  : PoissonSolverKind::hypre_pfmg;
+  if (c.poisson == PoissonSolverKind::hypre_pfmg)
+    throw num.error("poisson_solver", "hypre_pfmg is the cross-check in the tests (parallel/hypre_poisson), not a run option yet; use \"multigrid\"");
+  c.flow.poisson_rel_tol = num.number_or("poisson_rel_tol", 1e-3, 1e-14, 0.5);
+  c.flow.poisson_max_cycles = static_cast<int>(num.integer_or("poisson_max_cycles", 30, 1, 1000));
+  c.flow.mg.pre_sweeps = static_cast<int>(num.integer_or("mg_pre_sweeps", 2, 1, 10));
+  c.flow.mg.post_sweeps = static_cast<int>(num.integer_or("mg_post_sweeps", 2, 1, 10));
+  c.cfl_max = num.number_or("cfl_max", 1.0, 0.05, 1.5);
+  c.cfl_substep = num.choice_or("cfl_action", "refuse", {"refuse", "substep"}) == "substep";
+  c.memory_limit_gb = num.number_or("memory_limit_gb", 0.9 * available_memory_gb(), 0.01, 4096.0);
+
+  // [cfd.boundaries]
+  const Table bnd = cfd.table("boundaries");
+  const char* names[3][2] = {{"x_min", "x_max"}, {"y_min", "y_max"}, {"z_min", "z_max"}};
+  for (int d = 0; d < 3; ++d) {
+    for (int s = 0; s < 2; ++s) c.bc.kind[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)] = boundary(bnd, names[d][s]);
+    const bool p0 = c.bc.kind[static_cast<std::size_t>(d)][0] == BoundaryKind::periodic;
+    const bool p1 = c.bc.kind[static_cast<std::size_t>(d)][1] == BoundaryKind::periodic;
+    if (p0 != p1) throw bnd.error(names[d][0], "periodic must be set on both ends of an axis");
+  }
+
+  // [[geometry.*]]
+  const std::array<double, 3> dlo{c.faces[0].front(), c.faces[1].front(), c.faces[2].front()};
+  const std::array<double, 3> dhi{c.faces[0].back(), c.faces[1].back(), c.faces[2].back()};
+  if (auto geo = root.table_opt("geometry")) {
+    auto add = [&](const Table& t, Primitive p, const std::string& key) {
+      const auto e = check_in_domain(p, dlo, dhi);
+      if (!e.empty()) throw t.error(key, e);
+      c.geometry.push_back(std::move(p));
+    };
+    if (geo->has("ground"))
+      for (const Table& t : geo->tables("ground")) {
+        GroundPlane g;
+        g.height_m = ft_to_m(t.number("height_ft", -1e5, 1e5));
+        g.slope_deg = t.number_or("slope_deg", 0.0, 0.0, 60.0);
+        g.downhill_azimuth_deg = t.number_or("downhill_azimuth_deg", 0.0, -360.0, 360.0);
+        g.surface = surface(t, "no_slip");
+        add(t, g, "height_ft");
+      }
+    if (geo->has("box"))
+      for (const Table& t : geo->tables("box")) {
+        Box b;
+        b.centre_m = vec3_ft(t, "centre_ft");
+        b.size_m = vec3_ft(t, "size_ft", 0.0, 1e6);
+        b.yaw_deg = t.number_or("yaw_deg", 0.0, -360.0, 360.0);
+        b.surface = surface(t, "no_slip");
+        add(t, b, "centre_ft");
+      }
+    if (geo->has("ship"))
+      for (const Table& t : geo->tables("ship")) {
+        Ship s;
+        s.deck_origin_m = vec3_ft(t, "deck_origin_ft");
+        s.heading_deg = t.number_or("heading_deg", 180.0, -360.0, 360.0);
+        s.length_m = ft_to_m(t.number_or("length_ft", 455.0, 10.0, 2000.0));
+        s.beam_m = ft_to_m(t.number_or("beam_ft", 45.0, 5.0, 300.0));
+        s.deck_height_m = ft_to_m(t.number_or("deck_height_ft", 23.0, 1.0, 200.0));
+        s.flight_deck_length_m = ft_to_m(t.number_or("flight_deck_length_ft", 80.0, 10.0, 1000.0));
+        s.hangar_height_m = ft_to_m(t.number_or("hangar_height_ft", 32.0, 1.0, 300.0));
+        s.surface = surface(t, "no_slip");
+        if (s.flight_deck_length_m >= s.length_m) throw t.error("flight_deck_length_ft", "must be shorter than length_ft");
+        add(t, s, "deck_origin_ft");
+      }
+    if (geo->has("step"))
+      for (const Table& t : geo->tables("step")) {
+        Step s;
+        s.edge_x_m = ft_to_m(t.number("edge_x_ft", -1e5, 1e5));
+        s.floor_z_m = ft_to_m(t.number_or("floor_z_ft", units::m_to_ft(dlo[2]), -1e5, 1e5));
+        s.height_m = ft_to_m(t.number("height_ft", 0.1, 1e4));
+        s.surface = surface(t, "no_slip");
+        add(t, s, "edge_x_ft");
+      }
+  }
+
+  // [sources]
+  if (auto src = root.table_opt("sources")) {
+    const auto kind = src->choice("kind", {"none", "disk", "file"});
+    if (kind == "disk") {
+      c.source_kind = SourceKind::disk;
+      c.disk.thrust_N = units::lbf_to_N(src->number("thrust_lbf", 0.0, 1e6));
+      c.disk.radius_m = ft_to_m(src->number("radius_ft", 0.1, 1000.0));
+      c.disk.centre_m = vec3_ft(*src, "centre_ft");
+      const auto n = src->numbers("normal", -1.0, 1.0, 3, 3);
+      c.disk.normal = {n[0], n[1], n[2]};
+      if (std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) < 1e-6) throw src->error("normal", "must be non-zero");
+      c.disk.n_psi = static_cast<int>(src->integer_or("n_psi", 24, 1, 720));
+      c.disk.n_r = static_cast<int>(src->integer_or("n_r", 20, 1, 200));
+      c.disk.n_planes = static_cast<int>(src->integer_or("n_planes", 21, 1, 201));
+      // Local spacing at the disk centre: the smallest width of its cell.
+      double h = 1e300;
+      for (int d = 0; d < 3; ++d) {
+        const auto& f = c.faces[static_cast<std::size_t>(d)];
+        const double x = c.disk.centre_m[static_cast<std::size_t>(d)];
+        for (std::size_t i = 1; i < f.size(); ++i)
+          if (x >= f[i - 1] && x <= f[i]) h = std::min(h, f[i] - f[i - 1]);
+      }
+      if (h > 1e299) throw src->error("centre_ft", "the disk centre lies outside the domain");
+      c.disk.eps_m = src->number_or("eps_over_spacing", 2.0, 0.5, 10.0) * h;
+      if (c.disk.n_planes > 1 && disk_plane_spacing_m(c.disk) > 0.75 * h + 1e-12)
+        throw src->error("n_planes", "plane spacing " + std::to_string(disk_plane_spacing_m(c.disk)) +
+                                         " m exceeds 0.75 of the local grid spacing; raise n_planes");
+      const double reach = c.disk.radius_m + 2.63 * c.disk.eps_m;
+      for (int d = 0; d < 3; ++d) {
+        const double x = c.disk.centre_m[static_cast<std::size_t>(d)];
+        if (x - reach < dlo[static_cast<std::size_t>(d)] || x + reach > dhi[static_cast<std::size_t>(d)])
+          throw src->error("centre_ft", "the disk (radius plus Gaussian reach) extends outside the domain");
+      }
+    } else if (kind == "file") {
+      c.source_kind = SourceKind::file;
+      c.source_file = src->file_path("points_file");
+      if (!std::filesystem::exists(c.source_file)) throw src->error("points_file", "file not found: " + c.source_file.string());
+    }
+    c.average_from_s = src->number_or("average_from_s", 0.0, 0.0, 1e6);
+  }
+
+  // [cfd.output]
+  if (auto out = cfd.table_opt("output")) {
+    c.output.dir = out->string_or("dir", "runs/cfd");
+    c.output.vtk_every_steps = out->integer_or("vtk_every_steps", 0, 0, 1LL << 40);
+    c.output.slice_every_steps = out->integer_or("slice_every_steps", 0, 0, 1LL << 40);
+    c.output.checkpoint_every_steps = out->integer_or("checkpoint_every_steps", 0, 0, 1LL << 40);
+    if (out->has("restart_from")) c.output.restart_from = out->file_path("restart_from");
+    if (out->has("slice"))
+      for (const Table& t : out->tables("slice")) {
+        SliceSpec s;
+        const auto a = t.choice("normal", {"x", "y", "z"});
+        s.axis = a == "x" ? 0 : a == "y" ? 1 : 2;
+        s.at_m = ft_to_m(t.number("at_ft", -1e5, 1e5));
+        if (s.at_m < dlo[static_cast<std::size_t>(s.axis)] || s.at_m > dhi[static_cast<std::size_t>(s.axis)])
+          throw t.error("at_ft", "slice plane outside the domain");
+        c.output.slices.push_back(s);
+      }
+    if (auto aw = out->table_opt("airwake")) {
+      c.output.airwake.enabled = true;
+      c.output.airwake.min_m = vec3_ft(*aw, "min_ft");
+      c.output.airwake.max_m = vec3_ft(*aw, "max_ft");
+      const auto p = aw->numbers("points", 2, 1000, 3, 3);
+      c.output.airwake.points = {static_cast<int>(p[0]), static_cast<int>(p[1]), static_cast<int>(p[2])};
+      c.output.airwake.rate_hz = aw->number_or("rate_hz", 10.0, 0.1, 1000.0);
+      c.output.airwake.start_s = aw->number_or("start_s", 0.0, 0.0, 1e6);
+      for (int d = 0; d < 3; ++d) {
+        const auto du = static_cast<std::size_t>(d);
+        if (c.output.airwake.min_m[du] < dlo[du] || c.output.airwake.max_m[du] > dhi[du] ||
+            !(c.output.airwake.min_m[du] < c.output.airwake.max_m[du]))
+          throw aw->error("min_ft", "the airwake box must lie inside the domain with min < max");
+      }
+    }
+  }
+  root.finish();
+
+  // Checks that span keys, before any work.
+  const double need_gb = bytes_per_cell() * static_cast<double>(c.cells()) / (1024.0 * 1024.0 * 1024.0);
+  if (need_gb > c.memory_limit_gb)
+    throw grid.error("core_spacing_ft", "grid of " + std::to_string(c.cells()) + " cells needs about " +
+                                            std::to_string(need_gb) + " GB, more than the limit " +
+                                            std::to_string(c.memory_limit_gb) + " GB (cfd.numerics.memory_limit_gb)");
+  double u_est = std::hypot(c.bc.wind_mps[0], c.bc.wind_mps[1]);
+  if (c.source_kind == SourceKind::disk) u_est += 2.0 * momentum_vh_mps(c);
+  const double cfl_est = c.dt_s * u_est / c.min_spacing_m;
+  if (cfl_est > c.cfl_max && !c.cfl_substep)
+    throw num.error("dt_s", "estimated CFL " + std::to_string(cfl_est) + " (wind + 2 v_h over the smallest spacing " +
+                                std::to_string(c.min_spacing_m) + " m) exceeds cfl_max " + std::to_string(c.cfl_max) +
+                                "; lower dt_s or set cfl_action = \"substep\"");
+  return c;
+}
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,69 @@
+#pragma once
+// The CFD part of a scenario file (docs/scenario-cfd.md): grid, numerics,
+// boundaries, geometry, prescribed sources, output. Every key is read with
+// its unit and range; sections owned by the flight side are marked used and
+// left to it; unknown keys are errors (config::Table::finish).
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/primitives.hpp"
+#include "io/output_spec.hpp"
+#include "numerics/flow_solver.hpp"
+#include "sources/disk.hpp"
+
+namespace pilcfd::cfd {
+
+enum class SourceKind { none, disk, file };
+enum class PoissonSolverKind { multigrid, hypre_pfmg };
+
+struct OutputSpec {
+  std::filesystem::path dir = "runs/cfd";
+  long long vtk_every_steps = 0;
+  long long slice_every_steps = 0;
+  std::vector<SliceSpec> slices;
+  long long checkpoint_every_steps = 0;
+  std::filesystem::path restart_from;  // empty: start from rest / wind
+  AirwakeSpec airwake;
+};
+
+struct CaseConfig {
+  std::filesystem::path file;
+  std::array<std::vector<double>, 3> faces;  // global grid, m
+  double min_spacing_m = 0.0;
+  FlowSettings flow;
+  FlowBoundaries bc;
+  double dt_s = 0.02;
+  long long steps = 10;
+  double cfl_max = 1.0;
+  bool cfl_substep = false;
+  PoissonSolverKind poisson = PoissonSolverKind::multigrid;
+  double memory_limit_gb = 0.0;
+  std::vector<Primitive> geometry;
+  SourceKind source_kind = SourceKind::none;
+  UniformDisk disk;
+  std::filesystem::path source_file;
+  double average_from_s = 0.0;  // start of the time average of the disk inflow
+  OutputSpec output;
+
+  long long cells() const {
+    return 1LL * (static_cast<long long>(faces[0].size()) - 1) * (static_cast<long long>(faces[1].size()) - 1) *
+           (static_cast<long long>(faces[2].size()) - 1);
+  }
+};
+
+// Reads and checks the file; throws config::ConfigError naming file, key and
+// allowed range for every refusal (including the checks that span keys:
+// geometry outside the domain, CFL estimate above the limit, grid too large
+// for memory).
+CaseConfig load_case(const std::filesystem::path& file);
+
+// Estimated resident bytes of the solver per cell (all arrays, all levels).
+double bytes_per_cell();
+// Momentum-theory induced velocity of the prescribed disk (m/s).
+double momentum_vh_mps(const CaseConfig& c);
+
+}  // namespace pilcfd::cfd

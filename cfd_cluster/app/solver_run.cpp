@@ -1,0 +1,252 @@
+#include "app/solver_run.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "geometry/primitives.hpp"
+#include "io/checkpoint.hpp"
+#include "io/slices.hpp"
+#include "io/vtk.hpp"
+#include "pilcfd/common/units.hpp"
+#include "sources/deposit.hpp"
+#include "sources/disk.hpp"
+#include "sources/sampler.hpp"
+
+namespace pilcfd::cfd {
+
+// Wall-clock phase timer (the executable's, never the numerics'): halo time
+// measured by MpiComm inside a phase is moved to the halo share.
+class SolverRun::Timer final : public PhaseTimer {
+ public:
+  explicit Timer(const MpiComm& c) : m_comm(c) {}
+  void begin(Phase p) override {
+    m_t0[static_cast<int>(p)] = std::chrono::steady_clock::now();
+    m_h0[static_cast<int>(p)] = m_comm.halo_seconds();
+  }
+  void end(Phase p) override {
+    const int i = static_cast<int>(p);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_t0[i]).count();
+    const double dh = m_comm.halo_seconds() - m_h0[i];
+    m_s[i] += dt - dh;
+    m_halo += dh;
+  }
+  void reset() {
+    for (double& x : m_s) x = 0.0;
+    m_halo = 0.0;
+  }
+  double seconds(Phase p) const { return m_s[static_cast<int>(p)]; }
+  double halo() const { return m_halo; }
+
+ private:
+  const MpiComm& m_comm;
+  std::chrono::steady_clock::time_point m_t0[static_cast<int>(Phase::count)];
+  double m_h0[static_cast<int>(Phase::count)] = {};
+  double m_s[static_cast<int>(Phase::count)] = {};
+  double m_halo = 0.0;
+};
+
+SolverRun::SolverRun(CaseConfig cfg, MPI_Comm world, RunOptions opt) : m_cfg(std::move(cfg)), m_opt(opt) {
+  m_out = m_opt.out_dir.empty() ? m_cfg.output.dir : m_opt.out_dir;
+  std::array<int, 3> gn{};
+  std::array<bool, 3> per{};
+  for (int d = 0; d < 3; ++d) {
+    gn[static_cast<std::size_t>(d)] = static_cast<int>(m_cfg.faces[static_cast<std::size_t>(d)].size()) - 1;
+    per[static_cast<std::size_t>(d)] = m_cfg.bc.kind[static_cast<std::size_t>(d)][0] == BoundaryKind::periodic;
+  }
+  m_comm = std::make_unique<MpiComm>(world, gn, per);
+  m_timer = std::make_unique<Timer>(*m_comm);
+  Block block = make_block(m_cfg.faces, m_comm->offset(), m_comm->local_n(), FlowSolver::kGhost);
+  MaskField mask = build_mask(block, m_cfg.geometry);
+  m_solver = std::make_unique<FlowSolver>(std::move(block), *m_comm, std::move(mask), m_cfg.bc, m_cfg.flow, m_timer.get());
+  m_locator = std::make_unique<CellLocator>(m_solver->block());
+  if (m_cfg.source_kind == SourceKind::disk) {
+    m_sources = build_disk_sources(m_cfg.disk);
+    m_disk_points = disk_plane_points(m_cfg.disk);
+    // Wake probes: mean over the contracted wake (r < 0.7 R) at depths
+    // z/R below the disk along -normal.
+    const double R = m_cfg.disk.radius_m;
+    const auto& n = m_cfg.disk.normal;
+    const double ln = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (double depth : {0.5, 1.0, 1.5, 2.0}) {
+      const std::array<double, 3> c{m_cfg.disk.centre_m[0] - depth * R * n[0] / ln, m_cfg.disk.centre_m[1] - depth * R * n[1] / ln,
+                                    m_cfg.disk.centre_m[2] - depth * R * n[2] / ln};
+      bool inside = true;
+      for (int d = 0; d < 3; ++d)
+        if (c[static_cast<std::size_t>(d)] <= m_cfg.faces[static_cast<std::size_t>(d)].front() ||
+            c[static_cast<std::size_t>(d)] >= m_cfg.faces[static_cast<std::size_t>(d)].back())
+          inside = false;
+      if (!inside) continue;
+      UniformDisk probe = m_cfg.disk;
+      probe.centre_m = c;
+      probe.radius_m = 0.7 * R;
+      for (const auto& p : disk_plane_points(probe)) m_probe_points.push_back(p);
+      m_probe_depths_over_r.push_back(depth);
+    }
+  } else if (m_cfg.source_kind == SourceKind::file) {
+    m_sources = read_source_file(m_cfg.source_file.string());
+  }
+  if (!m_cfg.output.restart_from.empty()) {
+    read_checkpoint(m_cfg.output.restart_from, *m_solver);
+  } else {
+    m_solver->set_uniform_velocity(m_cfg.bc.wind_mps);
+  }
+  if (m_opt.write_outputs && m_cfg.output.airwake.enabled)
+    m_airwake = std::make_unique<AirwakeWriter>(m_out / "airwake.h5", m_cfg.output.airwake, m_comm->rank());
+}
+
+SolverRun::~SolverRun() = default;
+
+void SolverRun::output(bool last) {
+  ScopedPhase phase(m_timer.get(), Phase::output);
+  if (!m_opt.write_outputs) return;
+  const long long s = m_solver->step_count();
+  const auto& o = m_cfg.output;
+  auto due = [&](long long every) { return every > 0 && (s % every == 0 || last); };
+  if (due(o.slice_every_steps))
+    for (std::size_t q = 0; q < o.slices.size(); ++q)
+      write_slice(m_out / "slices" / ("slice" + std::to_string(q) + "_step" + std::to_string(s) + ".txt"), *m_solver, o.slices[q]);
+  if (due(o.vtk_every_steps)) write_vtk(m_out / "vtk", "flow_step" + std::to_string(s), *m_solver);
+  if (due(o.checkpoint_every_steps)) write_checkpoint(m_out / "checkpoint", *m_solver);
+  if (m_airwake) m_airwake->maybe_sample(*m_solver);
+}
+
+nlohmann::json SolverRun::run() {
+  const long long steps = m_opt.steps >= 0 ? m_opt.steps : m_cfg.steps;
+  const double dt = m_cfg.dt_s;
+  FlowSolver& S = *m_solver;
+  std::vector<double> wall;
+  std::vector<double> disk_v;
+  std::vector<std::vector<double>> probe_v(m_probe_depths_over_r.size());
+  double cfl_seen = 0.0;
+  long long cycles = 0, substeps_total = 0;
+  const auto& n = m_cfg.disk.normal;
+  const double ln = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  m_timer->reset();
+  double timed_wall = 0.0;
+  for (long long q = 0; q < steps; ++q) {
+    if (q == m_opt.warmup_steps) { m_timer->reset(); timed_wall = 0.0; }
+    MPI_Barrier(m_comm->cart());
+    const auto t0 = std::chrono::steady_clock::now();
+    {
+      ScopedPhase phase(m_timer.get(), Phase::sources);
+      S.clear_forces();
+      deposit_sources(m_sources, *m_locator, S);
+    }
+    double cfl = 0.0;
+    {
+      ScopedPhase phase(m_timer.get(), Phase::convection);
+      cfl = S.cfl(dt);
+    }
+    cfl_seen = std::max(cfl_seen, cfl);
+    int nsub = 1;
+    if (cfl > m_cfg.cfl_max) {
+      if (!m_cfg.cfl_substep)
+        throw std::runtime_error("CFL " + std::to_string(cfl) + " exceeds cfl_max " + std::to_string(m_cfg.cfl_max) +
+                                 " at step " + std::to_string(S.step_count()) + " (set cfl_action = \"substep\" or lower dt_s)");
+      nsub = static_cast<int>(std::ceil(cfl / m_cfg.cfl_max));
+    }
+    const double t_before = S.time_s();
+    const long long step_before = S.step_count();
+    for (int k = 0; k < nsub; ++k) cycles += S.step(dt / nsub).poisson_cycles;
+    substeps_total += nsub;
+    S.set_time(t_before + dt, step_before + 1);
+    {
+      ScopedPhase phase(m_timer.get(), Phase::sampling);
+      if (!m_disk_points.empty()) {
+        const auto v = sample_velocity(S, m_disk_points);
+        double m = 0.0;
+        for (const auto& p : v) m -= (p[0] * n[0] + p[1] * n[1] + p[2] * n[2]) / ln;
+        disk_v.push_back(m / static_cast<double>(v.size()));
+      }
+      if (!m_probe_points.empty()) {
+        const auto v = sample_velocity(S, m_probe_points);
+        const std::size_t per = m_probe_points.size() / m_probe_depths_over_r.size();
+        for (std::size_t d = 0; d < m_probe_depths_over_r.size(); ++d) {
+          double m = 0.0;
+          for (std::size_t p = d * per; p < (d + 1) * per; ++p) m -= (v[p][0] * n[0] + v[p][1] * n[1] + v[p][2] * n[2]) / ln;
+          probe_v[d].push_back(m / static_cast<double>(per));
+        }
+      }
+    }
+    output(q + 1 == steps);
+    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wmax = m_comm->max(w);
+    if (q >= m_opt.warmup_steps) { wall.push_back(wmax); timed_wall += w; }
+  }
+  if (m_airwake) m_airwake->close();
+
+  nlohmann::json j;
+  j["cells"] = m_cfg.cells();
+  j["ranks"] = m_comm->size();
+  j["decomposition"] = m_comm->dims();
+  j["dt_s"] = dt;
+  j["steps"] = steps;
+  j["timed_steps"] = wall.size();
+  j["sim_time_s"] = S.time_s();
+  std::vector<double> sorted = wall;
+  std::sort(sorted.begin(), sorted.end());
+  auto pct = [&](double p) {
+    if (sorted.empty()) return 0.0;
+    const std::size_t i = std::min(sorted.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())) - 1));
+    return sorted[i];
+  };
+  double mean = 0.0;
+  for (double w : wall) mean += w;
+  mean = wall.empty() ? 0.0 : mean / static_cast<double>(wall.size());
+  j["wall_s_per_step_p50"] = pct(0.5);
+  j["wall_s_per_step_p95"] = pct(0.95);
+  j["wall_s_per_step_mean"] = mean;
+  j["cell_updates_per_s"] = mean > 0 ? static_cast<double>(m_cfg.cells()) / mean : 0.0;
+  j["real_time_factor"] = mean > 0 ? dt / mean : 0.0;
+  // Shares of the timed wall time (rank 0's phases; halo as measured by
+  // MpiComm inside the phases).
+  const double tw = m_comm->max(timed_wall);
+  auto share = [&](double s) { return tw > 0 ? m_comm->max(s) / tw : 0.0; };
+  j["share"] = {{"convection", share(m_timer->seconds(Phase::convection))},
+                {"poisson", share(m_timer->seconds(Phase::poisson))},
+                {"halo", share(m_timer->halo())},
+                {"sources", share(m_timer->seconds(Phase::sources))},
+                {"sampling", share(m_timer->seconds(Phase::sampling))},
+                {"output", share(m_timer->seconds(Phase::output))}};
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  j["peak_rss_mb"] = m_comm->sum(rss_mb);
+  j["peak_rss_mb_per_rank_max"] = m_comm->max(rss_mb);
+  j["poisson_cycles_per_step"] = steps > 0 ? static_cast<double>(cycles) / static_cast<double>(steps) : 0.0;
+  j["substeps_per_step"] = steps > 0 ? static_cast<double>(substeps_total) / static_cast<double>(steps) : 0.0;
+  j["cfl_max_seen"] = cfl_seen;
+  j["max_divergence_per_s"] = S.max_divergence_per_s();
+  if (m_cfg.source_kind == SourceKind::disk) {
+    const double vh = momentum_vh_mps(m_cfg);
+    // Time average from average_from_s (the sample of step q is at (q+1) dt
+    // after this run's start).
+    const double t_start = S.time_s() - dt * static_cast<double>(steps);
+    auto avg = [&](const std::vector<double>& v) {
+      double s = 0.0;
+      int c = 0;
+      for (std::size_t q = 0; q < v.size(); ++q)
+        if (t_start + dt * static_cast<double>(q + 1) >= m_cfg.average_from_s - 1e-9) { s += v[q]; ++c; }
+      return c ? s / c : std::nan("");
+    };
+    const double vd = avg(disk_v);
+    j["disk_mean_velocity_mps"] = vd;
+    j["momentum_vh_mps"] = vh;
+    j["disk_velocity_over_vh"] = vd / vh;
+    j["induced_power_W"] = m_cfg.disk.thrust_N * vd;
+    j["average_from_s"] = m_cfg.average_from_s;
+    nlohmann::json wake = nlohmann::json::array();
+    for (std::size_t d = 0; d < m_probe_depths_over_r.size(); ++d)
+      wake.push_back({{"depth_over_R", m_probe_depths_over_r[d]}, {"mean_velocity_mps", avg(probe_v[d])},
+                      {"over_vh", avg(probe_v[d]) / vh}});
+    j["wake"] = wake;
+    j["applied_force_N"] = applied_force_N(S);
+  }
+  return j;
+}
+
+}  // namespace pilcfd::cfd

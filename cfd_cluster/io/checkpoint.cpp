@@ -1,0 +1,142 @@
+#include "io/checkpoint.hpp"
+
+#include <mpi.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace pilcfd::cfd {
+namespace {
+
+struct Header {
+  char magic[8];
+  unsigned version;
+  int rank, ranks;
+  int global_n[3], offset[3], local_n[3];
+  long long step;
+  double time_s;
+  unsigned long long values;  // doubles per array
+};
+
+void barrier() {
+  int init = 0;
+  MPI_Initialized(&init);
+  if (init) MPI_Barrier(MPI_COMM_WORLD);
+}
+
+void write_atomic(const std::filesystem::path& path, const void* head, std::size_t head_bytes,
+                  const std::vector<const std::vector<double>*>& arrays) {
+  const auto tmp = path.string() + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write checkpoint " + tmp);
+  bool ok = std::fwrite(head, 1, head_bytes, f) == head_bytes;
+  for (const auto* a : arrays) ok = ok && std::fwrite(a->data(), sizeof(double), a->size(), f) == a->size();
+  ok = ok && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+  ok = (std::fclose(f) == 0) && ok;
+  if (!ok) throw std::runtime_error("writing checkpoint " + tmp + " failed");
+  std::filesystem::rename(tmp, path);
+}
+
+std::string rank_file(int rank, long long step) {
+  return "rank" + std::to_string(rank) + ".step" + std::to_string(step) + ".bin";
+}
+
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& dir, const FlowSolver& s) {
+  std::filesystem::create_directories(dir);
+  const Block& b = s.block();
+  Header h{};
+  std::memcpy(h.magic, "PILCFDCK", 8);
+  h.version = kCheckpointVersion;
+  h.rank = s.comm().rank();
+  h.ranks = s.comm().size();
+  for (int d = 0; d < 3; ++d) {
+    const auto& a = b.axis[static_cast<std::size_t>(d)];
+    h.global_n[d] = a.global_n;
+    h.offset[d] = a.offset;
+    h.local_n[d] = a.n;
+  }
+  h.step = s.step_count();
+  h.time_s = s.time_s();
+  h.values = s.velocity(0).size();
+  std::vector<const std::vector<double>*> arrays{&s.velocity(0).raw(), &s.velocity(1).raw(), &s.velocity(2).raw(),
+                                                 &s.pressure().raw()};
+  write_atomic(dir / rank_file(h.rank, h.step), &h, sizeof(h), arrays);
+  barrier();
+  if (h.rank == 0) {
+    // Previous set, to delete once the new manifest is in place.
+    long long old_step = -1;
+    {
+      std::ifstream m(dir / "manifest");
+      std::string key;
+      while (m >> key) {
+        if (key == "step") m >> old_step;
+        else { std::string v; m >> v; }
+      }
+    }
+    const auto tmp = dir / "manifest.tmp";
+    {
+      std::ofstream m(tmp);
+      m << "format pilcfd-cfd-checkpoint\nversion " << kCheckpointVersion << "\nranks " << h.ranks << "\nstep "
+        << h.step << "\ntime_s " << std::hexfloat << h.time_s << std::defaultfloat << "\ncells " << h.global_n[0] << "x"
+        << h.global_n[1] << "x" << h.global_n[2] << "\n";
+      m.flush();
+      if (!m) throw std::runtime_error("cannot write " + tmp.string());
+    }
+    std::filesystem::rename(tmp, dir / "manifest");
+    if (old_step >= 0 && old_step != h.step)
+      for (int r = 0; r < h.ranks; ++r) std::filesystem::remove(dir / rank_file(r, old_step));
+  }
+  barrier();
+}
+
+void read_checkpoint(const std::filesystem::path& dir, FlowSolver& s) {
+  std::ifstream m(dir / "manifest");
+  if (!m) throw std::runtime_error("no checkpoint manifest in " + dir.string());
+  std::string key, format;
+  long long step = -1;
+  unsigned version = 0;
+  int ranks = 0;
+  while (m >> key) {
+    if (key == "format") m >> format;
+    else if (key == "version") m >> version;
+    else if (key == "ranks") m >> ranks;
+    else if (key == "step") m >> step;
+    else { std::string v; m >> v; }
+  }
+  if (format != "pilcfd-cfd-checkpoint" || version != kCheckpointVersion)
+    throw std::runtime_error("checkpoint " + dir.string() + ": format/version " + format + " " + std::to_string(version) +
+                             ", this solver reads version " + std::to_string(kCheckpointVersion));
+  if (ranks != s.comm().size())
+    throw std::runtime_error("checkpoint " + dir.string() + " was written by " + std::to_string(ranks) +
+                             " ranks; run with the same count");
+  const auto path = dir / rank_file(s.comm().rank(), step);
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error("cannot open " + path.string());
+  Header h{};
+  bool ok = std::fread(&h, sizeof(h), 1, f) == 1 && std::memcmp(h.magic, "PILCFDCK", 8) == 0 && h.version == kCheckpointVersion;
+  const Block& b = s.block();
+  for (int d = 0; d < 3 && ok; ++d) {
+    const auto& a = b.axis[static_cast<std::size_t>(d)];
+    ok = h.global_n[d] == a.global_n && h.offset[d] == a.offset && h.local_n[d] == a.n;
+  }
+  ok = ok && h.values == s.velocity(0).size();
+  if (!ok) {
+    std::fclose(f);
+    throw std::runtime_error("checkpoint " + path.string() + " does not match this grid / decomposition");
+  }
+  for (std::vector<double>* a : {&s.velocity(0).raw(), &s.velocity(1).raw(), &s.velocity(2).raw()})
+    ok = ok && std::fread(a->data(), sizeof(double), a->size(), f) == a->size();
+  ok = ok && std::fread(s.pressure().raw().data(), sizeof(double), s.pressure().size(), f) == s.pressure().size();
+  std::fclose(f);
+  if (!ok) throw std::runtime_error("checkpoint " + path.string() + " is truncated");
+  s.set_time(h.time_s, h.step);
+  s.fill_velocity_ghosts();
+}
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,24 @@
+#pragma once
+// Checkpoint / restart of the flow state (velocity, pressure, time, step).
+//
+// Layout in `dir`: one binary file per rank, rank<r>.step<N>.bin, and a text
+// manifest naming the newest complete set. Writing is atomic: each rank
+// writes a .tmp file, flushes it to disk and renames it; after a barrier rank
+// 0 writes manifest.tmp and renames it over the manifest. A crash at any
+// point leaves the previous manifest and its files intact. Restart refuses a
+// different format version, rank count or grid.
+
+#include <filesystem>
+
+#include "numerics/flow_solver.hpp"
+
+namespace pilcfd::cfd {
+
+inline constexpr unsigned kCheckpointVersion = 1;
+
+// Collective.
+void write_checkpoint(const std::filesystem::path& dir, const FlowSolver& solver);
+// Collective; throws std::runtime_error naming what does not match.
+void read_checkpoint(const std::filesystem::path& dir, FlowSolver& solver);
+
+}  // namespace pilcfd::cfd

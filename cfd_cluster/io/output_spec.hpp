@@ -1,0 +1,21 @@
+#pragma once
+// What the scenario asks the I/O to write (parsed in app/case_config).
+
+#include <array>
+
+namespace pilcfd::cfd {
+
+struct SliceSpec {
+  int axis = 2;        // normal axis (0 x, 1 y, 2 z)
+  double at_m = 0.0;   // plane position
+};
+
+struct AirwakeSpec {
+  bool enabled = false;
+  std::array<double, 3> min_m{}, max_m{};
+  std::array<int, 3> points{2, 2, 2};
+  double rate_hz = 10.0;
+  double start_s = 0.0;
+};
+
+}  // namespace pilcfd::cfd

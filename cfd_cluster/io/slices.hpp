@@ -1,0 +1,16 @@
+#pragma once
+// Cheap 2-D slices for live display and the validation figures: the cell
+// layer containing a plane, velocity magnitude and components, gathered to
+// rank 0 and written as text (format in docs/scenario-cfd.md).
+
+#include <filesystem>
+
+#include "io/output_spec.hpp"
+#include "numerics/flow_solver.hpp"
+
+namespace pilcfd::cfd {
+
+// Collective; rank 0 writes `file`.
+void write_slice(const std::filesystem::path& file, const FlowSolver& solver, const SliceSpec& slice);
+
+}  // namespace pilcfd::cfd
