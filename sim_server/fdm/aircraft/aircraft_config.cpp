@@ -214,6 +214,7 @@ AircraftConfig load_aircraft(const std::filesystem::path& dir) {
     p.lateral = range(t, "lateral");
     p.tail = range(t, "tail");
     p.collective_to_tail_deg_per_pct = t.number("collective_to_tail_deg_per_pct", -1.0, 1.0);
+    p.collective_to_tail_reference_pct = t.number("collective_to_tail_reference_pct", 0.0, 100.0);
   }
 
   // Engine and drive train.

@@ -22,7 +22,8 @@ BladePitch ControlMixing::evaluate(const Inputs& in) const {
   out.theta1s_rad = map(m_p.longitudinal, out.clamped_pct.longitudinal);
   out.theta1c_rad = map(m_p.lateral, out.clamped_pct.lateral);
   out.tail_rad = map(m_p.tail, out.clamped_pct.pedal) +
-                 units::deg_to_rad(m_p.collective_to_tail_deg_per_pct * out.clamped_pct.collective);
+                 units::deg_to_rad(m_p.collective_to_tail_deg_per_pct *
+                                    (out.clamped_pct.collective - m_p.collective_to_tail_reference_pct));
   return out;
 }
 

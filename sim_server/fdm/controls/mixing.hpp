@@ -9,7 +9,8 @@
 //   lateral      0 -> 100 %: theta_1c, the cos(psi) cyclic (0 % = full left)
 //   pedal        0 -> 100 %: tail-rotor pitch at 0.75 R (0 % = full left
 //                pedal, most tail-rotor thrust), plus the collective-to-tail
-//                mixing (pitch added per % collective).
+//                mixing: k (collective % - reference %), pitch added with
+//                collective about a neutral collective position.
 // Blade pitch at azimuth psi (psi from the tail, direction of rotation):
 //   theta(psi) = theta_0 + theta_1c cos(psi + phase) + theta_1s sin(psi + phase)
 // with the swashplate phase of the data set (-9.7 deg).
@@ -43,6 +44,7 @@ class ControlMixing {
     Range lateral;
     Range tail;
     double collective_to_tail_deg_per_pct = 0.0;
+    double collective_to_tail_reference_pct = 50.0;
   };
   using Inputs = ControlsPct;
 

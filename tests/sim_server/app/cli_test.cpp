@@ -1,0 +1,80 @@
+// pilcfd-sim as users and scripts call it: JSON keys, exit codes, refusals.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+struct CliRun {
+  int rc = 0;
+  std::string out;
+};
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(PILCFD_SIM_EXE) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) {
+    r.out += buf.data();
+  }
+  r.rc = WEXITSTATUS(pclose(p));
+  return r;
+}
+const std::string aircraft = std::string("--aircraft ") + PILCFD_SOURCE_DIR + "/data/uh60a";
+}  // namespace
+
+TEST(SimCli, TrimJsonHasTheContractKeys) {
+  const CliRun r = run("trim " + aircraft + " --speed-kt 80 --json");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  for (const char* k : {"iterations", "residual", "speed_kt", "total_power_hp"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  for (const char* k : {"lateral", "longitudinal", "collective", "pedal"}) {
+    EXPECT_TRUE(j.at("controls_pct").contains(k)) << k;
+  }
+  EXPECT_TRUE(j.at("attitude_deg").contains("roll"));
+  EXPECT_TRUE(j.at("attitude_deg").contains("pitch"));
+  for (const char* k : {"a0", "a1s", "b1s"}) {
+    EXPECT_TRUE(j.at("flapping_deg").contains(k)) << k;
+  }
+  for (const char* k : {"thrust_N", "power_W", "power_hp"}) {
+    EXPECT_TRUE(j.at("main_rotor").contains(k)) << k;
+  }
+  EXPECT_TRUE(j.at("tail_rotor").contains("thrust_N"));
+  EXPECT_TRUE(j.at("inflow").contains("lambda0"));
+  EXPECT_TRUE(j.at("inflow").contains("vi_mps"));
+  EXPECT_NEAR(j.at("main_rotor").at("power_hp").get<double>() * 745.69987158227022,
+              j.at("main_rotor").at("power_W").get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(j.at("speed_kt").get<double>(), 80.0);
+}
+
+TEST(SimCli, RefusesBadInputBeforeWork) {
+  CliRun r = run("trim " + aircraft + " --speed-kt 0 --weight-lb 40000 --json");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.out.find("[11000, 22000] lb"), std::string::npos) << r.out;
+  r = run("trim " + aircraft + " --speed-kt 0 --altitude-ft 90000");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.out.find("altitude-ft"), std::string::npos) << r.out;
+  r = run("trim --aircraft /nonexistent --speed-kt 0");
+  EXPECT_NE(r.rc, 0);
+}
+
+TEST(SimCli, LinearizeAndBench) {
+  CliRun r = run("linearize " + aircraft + " --speed-kt 0 --json");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("A").size(), 9u);
+  EXPECT_EQ(j.at("A").at(0).size(), 9u);
+  EXPECT_EQ(j.at("B").at(0).size(), 4u);
+  EXPECT_EQ(j.at("eigenvalues").size(), 9u);
+  r = run("bench " + aircraft + " --steps 2000 --json");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j.at("steps_per_second").get<double>(), 0.0);
+  EXPECT_NEAR(j.at("real_time_factor").get<double>(), j.at("steps_per_second").get<double>() * 0.01, 1e-6);
+  EXPECT_TRUE(j.at("final_state_finite").get<bool>());
+}

@@ -1,0 +1,153 @@
+// Atmosphere, control mixing, rigid body, integrator, tail rotor, airframe.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fdm/aircraft/integrator.hpp"
+#include "fdm/airframe/empennage.hpp"
+#include "fdm/airframe/fuselage.hpp"
+#include "fdm/atmosphere/atmosphere.hpp"
+#include "fdm/body/rigid_body.hpp"
+#include "fdm/controls/mixing.hpp"
+#include "fdm/core/frames.hpp"
+#include "fdm/tail_rotor/tail_rotor.hpp"
+#include "pilcfd/common/units.hpp"
+#include "test_support.hpp"
+
+using namespace pilcfd::fdm;
+namespace u = pilcfd::units;
+
+TEST(Atmosphere, IsaValues) {
+  const Atmosphere atm;
+  Atmosphere::Inputs in;
+  auto o = atm.evaluate(in);
+  EXPECT_NEAR(o.density_kgpm3, 1.225, 1e-3);
+  EXPECT_NEAR(o.speed_of_sound_mps, 340.29, 0.05);
+  in.altitude_m = 5000.0;
+  o = atm.evaluate(in);
+  EXPECT_NEAR(o.density_kgpm3, 0.7364, 1e-3);  // ICAO standard atmosphere table
+  EXPECT_NEAR(o.temperature_K, 255.65, 1e-6);
+  in.altitude_m = 0.0;
+  in.density_altitude_m = 5000.0;
+  EXPECT_NEAR(atm.evaluate(in).density_kgpm3, 0.7364, 1e-3);
+}
+
+TEST(ControlMixing, EndpointsAndLimits) {
+  const ControlMixing mix(test::uh60a().controls);
+  BladePitch b = mix.evaluate(ControlsPct{0.0, 0.0, 0.0, 0.0});
+  const double col_ref = test::uh60a().controls.collective_to_tail_reference_pct;
+  const double k = test::uh60a().controls.collective_to_tail_deg_per_pct;
+  EXPECT_NEAR(u::rad_to_deg(b.theta0_rad), 10.1, 1e-9);
+  EXPECT_NEAR(u::rad_to_deg(b.theta1s_rad), -16.9, 1e-9);
+  EXPECT_NEAR(u::rad_to_deg(b.theta1c_rad), 9.2, 1e-9);
+  EXPECT_NEAR(u::rad_to_deg(b.tail_rad), 29.9 + k * (0.0 - col_ref), 1e-9);
+  b = mix.evaluate(ControlsPct{150.0, 100.0, 100.0, 100.0});  // beyond the stop
+  EXPECT_NEAR(u::rad_to_deg(b.theta0_rad), 25.75, 1e-9);
+  EXPECT_NEAR(u::rad_to_deg(b.theta1s_rad), 12.7, 1e-9);
+  EXPECT_NEAR(u::rad_to_deg(b.theta1c_rad), -6.7, 1e-9);
+  EXPECT_DOUBLE_EQ(b.clamped_pct.lateral, 100.0);
+  EXPECT_NEAR(u::rad_to_deg(b.tail_rad), 0.07 + k * (100.0 - col_ref), 1e-9);
+}
+
+TEST(RigidBody, NewtonEulerWithProductOfInertia) {
+  const auto& cfg = test::uh60a();
+  const RigidBody body(cfg.body);
+  RigidBody::Inputs in;
+  in.force_body_N = Eigen::Vector3d(1000.0, 0.0, -cfg.body.mass_kg * u::g0_mps2);  // weight carried
+  in.moment_body_Nm = Eigen::Vector3d(500.0, 0.0, 0.0);
+  const auto o = body.evaluate(in);
+  EXPECT_NEAR(o.velocity_dot_body_mps2.x(), 1000.0 / cfg.body.mass_kg, 1e-12);
+  EXPECT_NEAR(o.velocity_dot_body_mps2.z(), 0.0, 1e-12);
+  // A roll moment also yaws through Ixz: J wdot = M.
+  EXPECT_LT((cfg.body.inertia_kgm2 * o.omega_dot_body_radps2 - in.moment_body_Nm).norm(), 1e-9);
+  EXPECT_NE(o.omega_dot_body_radps2.z(), 0.0);
+}
+
+TEST(RigidBody, TorqueFreeMotionConservesAngularMomentumAndQuaternion) {
+  const auto& cfg = test::uh60a();
+  const RigidBody body(cfg.body);
+  using V = Eigen::Matrix<double, 7, 1>;
+  V x;
+  x << 1, 0, 0, 0, 0.3, 0.2, -0.4;  // quaternion, rates
+  const auto f = [&](const V& s) {
+    RigidBody::Inputs in;
+    in.attitude_nb = Eigen::Quaterniond(s[0], s[1], s[2], s[3]);
+    in.omega_body_radps = s.tail<3>();
+    in.gravity_mps2 = 0.0;
+    const auto o = body.evaluate(in);
+    V d;
+    d.head<4>() = o.quaternion_dot;
+    d.tail<3>() = o.omega_dot_body_radps2;
+    return d;
+  };
+  const auto h_earth = [&](const V& s) {
+    const Eigen::Quaterniond q(s[0], s[1], s[2], s[3]);
+    return Eigen::Vector3d(q.normalized().toRotationMatrix() * (cfg.body.inertia_kgm2 * s.tail<3>()));
+  };
+  const Eigen::Vector3d h0 = h_earth(x);
+  for (int i = 0; i < 2000; ++i) {
+    x = rk4_step(x, 0.01, f);
+  }
+  EXPECT_LT((h_earth(x) - h0).norm(), 1e-6 * h0.norm());
+  EXPECT_NEAR(x.head<4>().norm(), 1.0, 1e-9);
+}
+
+TEST(Integrator, Rk4IsFourthOrder) {
+  // y' = -y, exact exp(-t).
+  const auto err = [](double dt) {
+    Eigen::Matrix<double, 1, 1> y;
+    y << 1.0;
+    const int n = static_cast<int>(std::lround(1.0 / dt));
+    for (int i = 0; i < n; ++i) {
+      y = rk4_step(y, dt, [](const Eigen::Matrix<double, 1, 1>& s) { return Eigen::Matrix<double, 1, 1>(-s); });
+    }
+    return std::abs(y[0] - std::exp(-1.0));
+  };
+  const double ratio = err(0.1) / err(0.05);
+  EXPECT_NEAR(std::log2(ratio), 4.0, 0.2);
+}
+
+TEST(TailRotor, HoverMomentumAndDirection) {
+  const TailRotor tr(test::uh60a().tail_rotor);
+  TailRotor::Inputs in;
+  in.pitch_075_rad = u::deg_to_rad(12.0);
+  in.main_rotor_omega_radps = 27.0;
+  // Let the inflow lag settle.
+  TailRotor::Outputs o;
+  for (int i = 0; i < 2000; ++i) {
+    o = tr.evaluate(in);
+    in.induced_velocity_mps += 0.001 * o.induced_velocity_dot_mps2;
+  }
+  const auto& p = test::uh60a().tail_rotor;
+  const double area = u::pi * p.radius_m * p.radius_m;
+  // Momentum theory: T = 2 rho A v^2 (blockage applies to the thrust on the airframe).
+  EXPECT_NEAR(o.thrust_N / o.blockage, 2.0 * 1.225 * area * in.induced_velocity_mps * in.induced_velocity_mps,
+              1e-3 * o.thrust_N);
+  EXPECT_NEAR(o.blockage, 0.9, 1e-12);
+  EXPECT_GT(o.force_body_N.y(), 0.0);  // pushes the tail right
+  EXPECT_LT(o.force_body_N.z(), 0.0);  // and up (cant)
+  EXPECT_LT(o.moment_body_Nm.z(), 0.0);  // yaws the nose left, against the main-rotor torque
+  EXPECT_GT(o.power_W, o.thrust_N / o.blockage * in.induced_velocity_mps);  // profile power on top
+}
+
+TEST(Fuselage, LowSpeedFadeAndDrag) {
+  EXPECT_DOUBLE_EQ(low_speed_fade(0.0, 7.62), 0.0);
+  EXPECT_DOUBLE_EQ(low_speed_fade(7.62, 7.62), 1.0);
+  EXPECT_DOUBLE_EQ(low_speed_fade(3.81, 7.62), 0.5);
+  const Fuselage fus(test::uh60a().fuselage);
+  Fuselage::Inputs in;
+  in.wash.enabled = false;
+  in.point_velocity_air_body_mps = Eigen::Vector3d(60.0, 0.0, 0.0);
+  const auto o = fus.evaluate(in);
+  const double q = 0.5 * 1.225 * 3600.0;
+  EXPECT_NEAR(o.force_body_N.x(), -q * 23.58 * u::m_per_ft * u::m_per_ft, 1.0);  // D/q at alpha 0
+  in.point_velocity_air_body_mps = Eigen::Vector3d(1.0, 0.0, 0.0);
+  EXPECT_LT(fus.evaluate(in).force_body_N.norm(), 0.05 * 0.5 * 1.225 * 23.58 * 0.0929);
+}
+
+TEST(Empennage, StabilatorSchedule) {
+  EXPECT_DOUBLE_EQ(Empennage::scheduled_incidence_deg(0.0, 50.0, 0.0), 39.0);  // 42 clamped at 39
+  EXPECT_NEAR(Empennage::scheduled_incidence_deg(80.0, 70.0, 0.0), 42.0 - 50.0 * 0.67, 1e-12);
+  EXPECT_NEAR(Empennage::scheduled_incidence_deg(150.0, 70.0, 0.0), 42.0 - 50.0 * 0.67 - 0.1119 * 67.0, 1e-12);
+  EXPECT_DOUBLE_EQ(Empennage::scheduled_incidence_deg(200.0, 0.0, 0.0), -8.0);
+}

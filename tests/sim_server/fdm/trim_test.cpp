@@ -1,0 +1,148 @@
+// Trim: converges over the flight envelope of the issue and the trimmed
+// aircraft balances forces the way the physics says it must.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "fdm/core/frames.hpp"
+#include "fdm/trim/linearize.hpp"
+#include "fdm/trim/trim.hpp"
+#include "pilcfd/common/units.hpp"
+#include "test_support.hpp"
+
+using namespace pilcfd::fdm;
+namespace u = pilcfd::units;
+
+namespace {
+const Model& model() {
+  static const Model m(test::uh60a());
+  return m;
+}
+const Trimmer& trimmer() {
+  static const Trimmer t(model());
+  return t;
+}
+FlightCondition level(double kt, double fpm = 0.0) {
+  FlightCondition fc;
+  fc.speed_mps = u::kt_to_mps(kt);
+  fc.climb_mps = fpm * u::mps_per_fpm;
+  return fc;
+}
+Eigen::Matrix3d c_nb(const TrimResult& t) {
+  return frames::body_to_ned(frames::quat_from_euler(t.roll_rad, t.pitch_rad, 0.0));
+}
+}  // namespace
+
+TEST(Trim, HoverBalancesAndMatchesMomentumTheory) {
+  const TrimResult t = trimmer().solve(level(0.0));
+  ASSERT_TRUE(t.converged) << t.residual;
+  EXPECT_LT(t.residual, trimmer().options().tolerance);
+  const auto& a = t.average;
+  const double weight = test::uh60a().gross_weight_N;
+  // Vertical (earth) balance: main rotor + canted tail rotor lift = weight + downloads.
+  const Eigen::Matrix3d c = c_nb(t);
+  const double mr_up = -(c * a.hub_force_body_N).z();
+  const double tr_up = -(c * a.tail_force_body_N).z();
+  const double download = (c * (a.fuselage_force_body_N + a.empennage_force_body_N)).z();
+  EXPECT_GT(download, 0.005 * weight);  // the wash pushes the airframe down
+  EXPECT_NEAR(mr_up + tr_up, weight + download, 0.002 * weight);
+  // Tail rotor thrust times its arm balances the main-rotor torque.
+  const auto& cfg = test::uh60a();
+  const double arm = -cfg.tail_rotor.hub_body_m.x();
+  const double tr_yaw = a.tail_thrust_N * std::cos(cfg.tail_rotor.cant_rad) * arm;
+  EXPECT_NEAR(tr_yaw, a.hub_torque_Nm, 0.05 * a.hub_torque_Nm);
+  EXPECT_NEAR(u::N_to_lbf(a.tail_thrust_N), 1000.0, 150.0);  // data README: about 1,000 lb
+  // Power = torque x rotor speed, from the hub and from the blade elements.
+  EXPECT_NEAR(t.main_power_W, a.hub_torque_Nm * 27.0, 1e-6 * t.main_power_W);
+  EXPECT_NEAR(a.hub_torque_Nm, a.aero_torque_Nm, 0.01 * a.aero_torque_Nm);
+  // Data README checks: C_T about 0.0057, v_h about 11.8 m/s, total about 1,700-2,000 shp
+  // (this model has no transmission or accessory losses: allow down to 1,500).
+  EXPECT_NEAR(a.ct, 0.0057, 0.0003);
+  EXPECT_NEAR(a.mean_induced_velocity_mps, 11.8, 0.5);
+  EXPECT_GT(u::W_to_hp(t.total_power_W), 1500.0);
+  EXPECT_LT(u::W_to_hp(t.total_power_W), 2000.0);
+  EXPECT_GT(t.pitch_rad, 0.0);  // nose-up hover attitude
+}
+
+TEST(Trim, LevelFlightSweep0To150Kt) {
+  std::map<int, TrimResult> trims;
+  const TrimResult* prev = nullptr;
+  for (int kt = 0; kt <= 150; kt += 10) {
+    trims[kt] = trimmer().solve(level(kt), prev);
+    const TrimResult& t = trims[kt];
+    ASSERT_TRUE(t.converged) << kt << " kt: residual " << t.residual;
+    EXPECT_LT(t.residual, trimmer().options().tolerance) << kt;
+    prev = &t;
+    // Power equals torque times rotor speed everywhere, both ways.
+    EXPECT_NEAR(t.average.hub_torque_Nm, t.average.aero_torque_Nm, 0.01 * t.average.aero_torque_Nm) << kt;
+  }
+  // Power bucket between 50 and 90 kt, well below hover and 150 kt power.
+  int min_kt = 0;
+  for (const auto& [kt, t] : trims) {
+    if (t.total_power_W < trims[min_kt].total_power_W) {
+      min_kt = kt;
+    }
+  }
+  EXPECT_GE(min_kt, 50);
+  EXPECT_LE(min_kt, 90);
+  EXPECT_LT(trims[min_kt].total_power_W, 0.75 * trims[0].total_power_W);
+  EXPECT_GT(trims[150].total_power_W, trims[min_kt].total_power_W * 1.5);
+  // Pitch attitude falls with speed (nose down at high speed).
+  EXPECT_GT(trims[0].pitch_rad, trims[150].pitch_rad + u::deg_to_rad(3.0));
+  // The longitudinal stick moves forward (toward 0 %) with speed.
+  EXPECT_LT(trims[150].controls.longitudinal, trims[0].controls.longitudinal - 20.0);
+}
+
+TEST(Trim, ClimbAndDescent1000FpmAndGroundEffect) {
+  for (double kt : {0.0, 60.0, 100.0}) {
+    const TrimResult lv = trimmer().solve(level(kt));
+    ASSERT_TRUE(lv.converged);
+    for (double fpm : {1000.0, -1000.0}) {
+      const TrimResult t = trimmer().solve(level(kt, fpm), &lv);
+      ASSERT_TRUE(t.converged) << kt << " kt, " << fpm << " fpm: residual " << t.residual;
+      // Climbing costs power, descending saves it; roughly W * climb rate.
+      const double dp = t.total_power_W - lv.total_power_W;
+      const double wv = test::uh60a().gross_weight_N * fpm * u::mps_per_fpm;
+      EXPECT_GT(dp * fpm, 0.0);
+      EXPECT_NEAR(dp, wv, 0.6 * std::abs(wv)) << kt << " kt " << fpm << " fpm";
+    }
+  }
+  FlightCondition ige = level(0.0);
+  ige.hub_height_agl_m = test::uh60a().main_rotor.radius_m;  // z/R = 1
+  const TrimResult oge = trimmer().solve(level(0.0));
+  const TrimResult t = trimmer().solve(ige, &oge);
+  ASSERT_TRUE(t.converged) << t.residual;
+  EXPECT_LT(t.average.ground_effect_factor, 1.0);
+  EXPECT_LT(t.total_power_W, 0.97 * oge.total_power_W);
+  EXPECT_LT(t.controls.collective, oge.controls.collective);
+}
+
+TEST(Linearize, HoverDerivativesHaveTheKnownSigns) {
+  const TrimResult t = trimmer().solve(level(0.0));
+  ASSERT_TRUE(t.converged);
+  const LinearModel lm = linearize(trimmer(), t);
+  // Kinematics: phi_dot = p, theta_dot = q (level hover), psi_dot = r.
+  EXPECT_NEAR(lm.a(6, 3), 1.0, 0.05);
+  EXPECT_NEAR(lm.a(7, 4), 1.0, 0.05);
+  // Gravity: u_dot = -g cos(theta) d theta, v_dot = g d phi.
+  EXPECT_NEAR(lm.a(0, 7), -u::g0_mps2 * std::cos(t.pitch_rad), 0.3);
+  EXPECT_NEAR(lm.a(1, 6), u::g0_mps2 * std::cos(t.pitch_rad), 0.3);
+  // Heave damping Z_w < 0 (about -0.3 /s for this class), pitch damping M_q < 0,
+  // speed stability M_u > 0, roll damping L_p < 0.
+  EXPECT_LT(lm.a(2, 2), -0.1);
+  EXPECT_GT(lm.a(2, 2), -1.0);
+  EXPECT_LT(lm.a(4, 4), 0.0);
+  EXPECT_GT(lm.a(4, 0), 0.0);
+  EXPECT_LT(lm.a(3, 3), 0.0);
+  // Collective makes the aircraft climb (w_dot < 0), forward stick (lower %)
+  // pitches the nose down (q_dot > 0 per % aft).
+  EXPECT_LT(lm.b(2, 2), 0.0);
+  EXPECT_GT(lm.b(4, 1), 0.0);
+  // The hover is unstable (an oscillatory pair with positive real part).
+  bool unstable = false;
+  for (const auto& e : lm.eigenvalues) {
+    unstable = unstable || (e.real() > 0.0 && std::abs(e.imag()) > 0.05);
+  }
+  EXPECT_TRUE(unstable);
+}
