@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "fdm/aircraft/integrator.hpp"
 #include "fdm/core/frames.hpp"
 #include "fdm/trim/linearize.hpp"
 #include "fdm/trim/trim.hpp"
@@ -145,4 +146,22 @@ TEST(Linearize, HoverDerivativesHaveTheKnownSigns) {
     unstable = unstable || (e.real() > 0.0 && std::abs(e.imag()) > 0.05);
   }
   EXPECT_TRUE(unstable);
+}
+
+TEST(Trim, FreeFlightFromTrimStartsInEquilibrium) {
+  // The trimmed state, flown by the governed model with the 0.01 s integrator,
+  // must start in equilibrium: over 1 s the open-loop drift stays small
+  // (measured: about 0.002 m/s and 0.001 rad/s).
+  for (double kt : {0.0, 100.0}) {
+    const TrimResult t = trimmer().solve(level(kt));
+    ASSERT_TRUE(t.converged);
+    StateVector x = t.state;
+    for (int i = 0; i < 100; ++i) {
+      step(model(), x, t.inputs, default_step_s);
+    }
+    const StateVector d = x - t.state;
+    EXPECT_LT(d.segment<3>(sx::velocity).norm(), 0.05) << kt << " kt: " << d.segment<3>(sx::velocity).transpose();
+    EXPECT_LT(d.segment<3>(sx::rates).norm(), 0.01) << kt << " kt: " << d.segment<3>(sx::rates).transpose();
+    EXPECT_NEAR(x[sx::omega], t.omega_radps, 0.001 * t.omega_radps) << kt;
+  }
 }
