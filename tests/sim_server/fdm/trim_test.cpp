@@ -165,3 +165,34 @@ TEST(Trim, FreeFlightFromTrimStartsInEquilibrium) {
     EXPECT_NEAR(x[sx::omega], t.omega_radps, 0.001 * t.omega_radps) << kt;
   }
 }
+
+TEST(Trim, NonConvergenceIsReportedWithWhatWasTried) {
+  TrimOptions opt;
+  opt.max_iterations = 1;
+  const Trimmer t1(model(), opt);
+  const TrimResult t = t1.solve(level(80.0));
+  EXPECT_FALSE(t.converged);
+  EXPECT_GT(t.residual, opt.tolerance);
+  ASSERT_GE(t.tried.size(), 1u);
+  EXPECT_NE(t.tried.front().find("Newton iterations, residual"), std::string::npos) << t.tried.front();
+}
+
+TEST(DriveTrain, GovernorHoldsRotorSpeedThroughACollectiveStep) {
+  // Body frozen at the hover trim, rotor governed: +5 % collective droops
+  // the rotor speed (engine lag), the governor's integral brings it back.
+  const TrimResult t = trimmer().solve(level(0.0));
+  ASSERT_TRUE(t.converged);
+  StateVector x = t.state;
+  ModelInputs in = t.inputs;
+  in.freeze_body = true;
+  in.controls.collective += 5.0;
+  double min_omega = x[sx::omega];
+  for (int i = 0; i < 3000; ++i) {  // 30 s
+    step(model(), x, in, default_step_s);
+    min_omega = std::min(min_omega, x[sx::omega]);
+  }
+  EXPECT_LT(min_omega, 0.995 * t.omega_radps);  // it does droop: rotor speed is a state
+  EXPECT_GT(min_omega, 0.90 * t.omega_radps);
+  EXPECT_NEAR(x[sx::omega], t.omega_radps, 0.002 * t.omega_radps);
+  EXPECT_GT(x[sx::engine_torque], t.state[sx::engine_torque]);  // more torque for more collective
+}
