@@ -30,6 +30,9 @@ struct ConditionOptions {
   double speed_kt = 0.0;
   double climb_fpm = 0.0;
   double altitude_ft = 0.0;
+  double sideslip_deg = 0.0;
+  double heading_deg = 0.0;
+  double turn_rate_degps = 0.0;
   std::optional<double> height_agl_ft;
   std::optional<double> weight_lb;
   bool json = false;
@@ -45,6 +48,11 @@ struct ConditionOptions {
     sub.add_option("--climb-fpm", climb_fpm, "rate of climb, ft/min (negative: descent)")
         ->check(CLI::Range(-2000.0, 2000.0));
     sub.add_option("--altitude-ft", altitude_ft, "pressure altitude, ft")->check(CLI::Range(-1000.0, 15000.0));
+    sub.add_option("--sideslip-deg", sideslip_deg, "sideslip, deg (positive: moving to the right of the nose)")
+        ->check(CLI::Range(-30.0, 30.0));
+    sub.add_option("--heading-deg", heading_deg, "heading, deg")->check(CLI::Range(-360.0, 360.0));
+    sub.add_option("--turn-rate-degps", turn_rate_degps, "steady turn rate, deg/s (positive: right)")
+        ->check(CLI::Range(-20.0, 20.0));
     sub.add_option("--height-agl-ft", height_agl_ft,
                    "main-rotor hub height above flat ground, ft (ground effect); omit: out of ground effect")
         ->check(CLI::Range(13.0, 2000.0));
@@ -65,6 +73,9 @@ struct ConditionOptions {
     fc.speed_mps = u::kt_to_mps(speed_kt);
     fc.climb_mps = climb_fpm * u::mps_per_fpm;
     fc.altitude_m = u::ft_to_m(altitude_ft);
+    fc.sideslip_rad = u::deg_to_rad(sideslip_deg);
+    fc.heading_rad = u::deg_to_rad(heading_deg);
+    fc.turn_rate_radps = u::deg_to_rad(turn_rate_degps);
     if (height_agl_ft) {
       fc.hub_height_agl_m = u::ft_to_m(*height_agl_ft);
     }
@@ -84,6 +95,9 @@ json trim_json(const fdm::TrimResult& t, const fdm::Trimmer& trimmer, double wei
   j["speed_kt"] = u::mps_to_kt(t.condition.speed_mps);
   j["climb_fpm"] = t.condition.climb_mps / u::mps_per_fpm;
   j["altitude_ft"] = u::m_to_ft(t.condition.altitude_m);
+  j["sideslip_deg"] = u::rad_to_deg(t.condition.sideslip_rad);
+  j["heading_deg"] = u::rad_to_deg(t.condition.heading_rad);
+  j["turn_rate_degps"] = u::rad_to_deg(t.condition.turn_rate_radps);
   j["hub_height_agl_ft"] = t.condition.hub_height_agl_m ? json(u::m_to_ft(*t.condition.hub_height_agl_m)) : json();
   j["weight_lb"] = u::N_to_lbf(weight_N);
   j["controls_pct"] = {{"lateral", t.controls.lateral},
@@ -165,10 +179,10 @@ json linear_json(const fdm::LinearModel& lm, const fdm::Trimmer& trimmer, double
   j["eigenvalues"] = ev;
   Eigen::Matrix<double, 9, 1> x0;
   x0.head<3>() = lm.trim.state.segment<3>(fdm::sx::velocity);
-  x0.segment<3>(3).setZero();
+  x0.segment<3>(3) = lm.trim.state.segment<3>(fdm::sx::rates);
   x0[6] = lm.trim.roll_rad;
   x0[7] = lm.trim.pitch_rad;
-  x0[8] = 0.0;
+  x0[8] = lm.trim.condition.heading_rad;
   j["trim_state"] = matrix_json(x0.transpose());
   j["trim"] = trim_json(lm.trim, trimmer, weight_N);
   return j;
@@ -225,6 +239,8 @@ CommandAction add_linearize_command(CLI::App& app) {
         ConditionOptions c = *opt;
         c.speed_kt = kt;
         c.climb_fpm = 0.0;
+        c.sideslip_deg = 0.0;
+        c.turn_rate_degps = 0.0;
         const fdm::TrimResult t = trimmer.solve(c.condition(), prev ? &*prev : nullptr);
         if (!t.converged) {
           throw std::runtime_error("schedule at " + std::to_string(kt) + " kt: " + failure_message(t));

@@ -52,11 +52,13 @@ StateVector Trimmer::body_state(const FlightCondition& fc, double roll_rad, doub
                                 const StateVector& rotor_from) const {
   StateVector x = rotor_from;
   x.segment<3>(sx::position).setZero();
-  const Eigen::Quaterniond q = frames::quat_from_euler(roll_rad, pitch_rad, 0.0);
+  const Eigen::Quaterniond q = frames::quat_from_euler(roll_rad, pitch_rad, fc.heading_rad);
   x.segment<4>(sx::quaternion) = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
-  const Eigen::Vector3d v_ned(fc.speed_mps, 0.0, -fc.climb_mps);
-  x.segment<3>(sx::velocity) = q.toRotationMatrix().transpose() * v_ned;
-  x.segment<3>(sx::rates).setZero();
+  const double track = fc.heading_rad + fc.sideslip_rad;
+  const Eigen::Vector3d v_ned(fc.speed_mps * std::cos(track), fc.speed_mps * std::sin(track), -fc.climb_mps);
+  const Eigen::Matrix3d c_bn = q.toRotationMatrix().transpose();
+  x.segment<3>(sx::velocity) = c_bn * v_ned;
+  x.segment<3>(sx::rates) = c_bn * Eigen::Vector3d(0.0, 0.0, fc.turn_rate_radps);
   x[sx::omega] = m_model.config().rotor_speed_radps;
   return x;
 }
@@ -154,7 +156,8 @@ TrimResult Trimmer::solve(const FlightCondition& fc, const TrimResult* start) co
   {
     Vec6 z;
     const double kt = units::mps_to_kt(fc.speed_mps);
-    z << 50.0, 50.0 - 0.2 * kt, 55.0, 45.0, -2.0, 3.0 - 0.04 * kt;
+    const double bank_deg = units::rad_to_deg(std::atan(fc.speed_mps * fc.turn_rate_radps / units::g0_mps2));
+    z << 50.0, 50.0 - 0.2 * kt, 55.0, 45.0, -2.0 + bank_deg, 3.0 - 0.04 * kt;
     starts.emplace_back(z, m_model.initial_state(Eigen::Vector3d::Zero(), 0.0, 0.0, 0.0, fc.altitude_m, in0));
   }
 

@@ -1,8 +1,11 @@
 #pragma once
 // Trim (spec fdm.md "Trim"): find the 4 controls and the roll and pitch
 // attitudes for which the rotor-averaged body accelerations vanish in a
-// straight, steady flight condition (horizontal airspeed along the heading,
-// climb rate, altitude, height above ground, weight through the model).
+// steady flight condition: horizontal airspeed, climb rate, sideslip,
+// heading, turn rate, altitude, height above ground (weight through the
+// model). In a steady turn the body rates are the turn rate about the earth
+// vertical, omega_b = C_bn (0, 0, turn rate), and the body-axes derivatives
+// of u v w p q r still vanish (the centripetal acceleration is omega x V).
 //
 // Each evaluation holds the body (freeze) and runs the rotor, inflow,
 // tail-rotor inflow and stabilator servo at constant rotor speed until
@@ -24,8 +27,11 @@
 namespace pilcfd::fdm {
 
 struct FlightCondition {
-  double speed_mps = 0.0;       // horizontal true airspeed (no wind), along the heading
+  double speed_mps = 0.0;       // horizontal true airspeed (no wind)
   double climb_mps = 0.0;       // rate of climb
+  double sideslip_rad = 0.0;    // the flight path is heading + sideslip (positive: moving to the right of the nose)
+  double heading_rad = 0.0;
+  double turn_rate_radps = 0.0; // positive: turning right
   double altitude_m = 0.0;
   std::optional<double> hub_height_agl_m;  // main-rotor hub above flat ground; none: OGE
 };

@@ -196,3 +196,33 @@ TEST(DriveTrain, GovernorHoldsRotorSpeedThroughACollectiveStep) {
   EXPECT_NEAR(x[sx::omega], t.omega_radps, 0.002 * t.omega_radps);
   EXPECT_GT(x[sx::engine_torque], t.state[sx::engine_torque]);  // more torque for more collective
 }
+
+TEST(Trim, CoordinatedTurnBanksIntoTheTurnAndHeadingIsFree) {
+  FlightCondition fc = level(80.0);
+  const TrimResult straight = trimmer().solve(fc);
+  ASSERT_TRUE(straight.converged);
+  fc.turn_rate_radps = u::deg_to_rad(6.0);  // a rate-two turn to the right
+  const TrimResult turn = trimmer().solve(fc, &straight);
+  ASSERT_TRUE(turn.converged) << turn.residual;
+  // Bank for a coordinated turn: tan(phi) = V psi_dot / g (the small sideways
+  // forces of the rotors and fin shift it a little).
+  const double bank = std::atan(fc.speed_mps * fc.turn_rate_radps / u::g0_mps2);
+  EXPECT_NEAR(turn.roll_rad - straight.roll_rad, bank, u::deg_to_rad(2.0));
+  EXPECT_GT(turn.total_power_W, straight.total_power_W);  // load factor costs power
+  // Heading does not matter in still air.
+  FlightCondition west = level(80.0);
+  west.heading_rad = u::deg_to_rad(-90.0);
+  const TrimResult tw = trimmer().solve(west, &straight);
+  ASSERT_TRUE(tw.converged);
+  EXPECT_NEAR(tw.controls.collective, straight.controls.collective, 0.1);
+  EXPECT_NEAR(tw.pitch_rad, straight.pitch_rad, u::deg_to_rad(0.1));
+  // Sliding to the right (wind from the right): the fin and the fuselage
+  // weathercock the nose right, so more tail-rotor thrust (left pedal, lower
+  // %), and the side force is held by lowering the right side (roll right).
+  FlightCondition slip = level(80.0);
+  slip.sideslip_rad = u::deg_to_rad(5.0);
+  const TrimResult ts = trimmer().solve(slip, &straight);
+  ASSERT_TRUE(ts.converged) << ts.residual;
+  EXPECT_LT(ts.controls.pedal, straight.controls.pedal - 1.0);
+  EXPECT_GT(ts.roll_rad, straight.roll_rad + u::deg_to_rad(0.5));
+}
