@@ -143,10 +143,10 @@ void print_trim_text(const json& j) {
             << " N; total " << j["total_power_hp"] << " hp\n";
 }
 
-std::string failure_message(const fdm::TrimResult& t) {
+std::string failure_message(const fdm::TrimResult& t, const fdm::Trimmer& trimmer) {
   std::ostringstream os;
   os << "trim did not converge: residual " << t.residual << " (tolerance "
-     << fdm::TrimOptions{}.tolerance << "); tried:";
+     << trimmer.options().tolerance << "); tried:";
   for (const auto& s : t.tried) {
     os << "\n  " << s;
   }
@@ -206,7 +206,7 @@ CommandAction add_trim_command(CLI::App& app) {
       print_trim_text(j);
     }
     if (!t.converged) {
-      std::cerr << "pilcfd-sim: " << failure_message(t) << "\n";
+      std::cerr << "pilcfd-sim: " << failure_message(t, trimmer) << "\n";
       return 3;
     }
     return 0;
@@ -243,7 +243,7 @@ CommandAction add_linearize_command(CLI::App& app) {
         c.turn_rate_degps = 0.0;
         const fdm::TrimResult t = trimmer.solve(c.condition(), prev ? &*prev : nullptr);
         if (!t.converged) {
-          throw std::runtime_error("schedule at " + std::to_string(kt) + " kt: " + failure_message(t));
+          throw std::runtime_error("schedule at " + std::to_string(kt) + " kt: " + failure_message(t, trimmer));
         }
         prev = t;
         j["models"].push_back(linear_json(fdm::linearize(trimmer, t), trimmer, cfg.gross_weight_N));
@@ -251,7 +251,7 @@ CommandAction add_linearize_command(CLI::App& app) {
     } else {
       const fdm::TrimResult t = trimmer.solve(opt->condition());
       if (!t.converged) {
-        throw std::runtime_error(failure_message(t));
+        throw std::runtime_error(failure_message(t, trimmer));
       }
       j = linear_json(fdm::linearize(trimmer, t), trimmer, cfg.gross_weight_N);
     }

@@ -82,7 +82,7 @@ RevolutionAverage Trimmer::run_periodic(StateVector& x, const ModelInputs& in, i
   double c1 = 0.0;
   double s1 = 0.0;
   for (int i = 0; i < n; ++i) {
-    const StateVector xd = m_model.derivative(x, in, &d);
+    m_model.derivative(x, in, &d);
     a.acceleration.head<3>() += d.body.velocity_dot_body_mps2;
     a.acceleration.tail<3>() += d.body.omega_dot_body_radps2;
     a.euler_rates_radps += d.body.euler_rates_radps;
@@ -106,7 +106,6 @@ RevolutionAverage Trimmer::run_periodic(StateVector& x, const ModelInputs& in, i
     c1 += beta * std::cos(x[sx::azimuth]);
     s1 += beta * std::sin(x[sx::azimuth]);
     a.mean_lag_rad += x[sx::blade(0, 2)];
-    (void)xd;
     step(m_model, x, in, m_dt_s);
   }
   const double inv = 1.0 / n;
@@ -216,8 +215,8 @@ TrimResult Trimmer::solve(const FlightCondition& fc, const TrimResult* start) co
       if (scale > 1.0) {
         dz /= scale;
       }
+      // Backtracking: the first step length that lowers the residual, else the shortest.
       double alpha = 1.0;
-      bool accepted = false;
       for (int ls = 0; ls < 5; ++ls, alpha *= 0.5) {
         StateVector xt = x_rot;
         const Vec6 zt = z + alpha * dz;
@@ -227,11 +226,9 @@ TrimResult Trimmer::solve(const FlightCondition& fc, const TrimResult* start) co
           x_rot = xt;
           r = rt;
           rn = scaled_norm(rt);
-          accepted = true;
           break;
         }
       }
-      (void)accepted;
     }
     res.iterations += it;
     tried << ": " << it << " Newton iterations, residual " << fmt(rn, 3);

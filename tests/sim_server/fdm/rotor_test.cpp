@@ -190,4 +190,16 @@ TEST(MainRotorSegments, ExternalVelocityEntersAsAirVelocity) {
   Diagnostics none;
   model.derivative(x, coupled, &none);
   EXPECT_GT(none.rotor_aero.thrust_N, 1.3 * pp.rotor_aero.thrust_N);
+  // One-way airwake: superposed on Pitt-Peters. Zero airwake changes nothing;
+  // an upward gust through the disk raises the thrust.
+  ModelInputs airwake = in;
+  airwake.inflow_source = InflowSource::airwake;
+  airwake.external = &ext;
+  Diagnostics calm;
+  model.derivative(x, airwake, &calm);
+  EXPECT_DOUBLE_EQ(calm.rotor_aero.thrust_N, pp.rotor_aero.thrust_N);
+  ext.segments.assign(ext.segments.size(), -2.0 * c_bs.col(2));
+  Diagnostics gust;
+  model.derivative(x, airwake, &gust);
+  EXPECT_GT(gust.rotor_aero.thrust_N, 1.05 * pp.rotor_aero.thrust_N);
 }
