@@ -35,6 +35,7 @@ struct ConditionOptions {
   double turn_rate_degps = 0.0;
   std::optional<double> height_agl_ft;
   std::optional<double> weight_lb;
+  int max_iterations = fdm::TrimOptions{}.max_iterations;
   bool json = false;
 
   void add_to(CLI::App& sub, bool speed_required) {
@@ -57,7 +58,14 @@ struct ConditionOptions {
                    "main-rotor hub height above flat ground, ft (ground effect); omit: out of ground effect")
         ->check(CLI::Range(13.0, 2000.0));
     sub.add_option("--weight-lb", weight_lb, "gross weight, lb (range from the aircraft file)");
+    sub.add_option("--max-iterations", max_iterations, "Newton iterations per start")->check(CLI::Range(1, 200));
     sub.add_flag("--json", json, "print JSON");
+  }
+
+  fdm::TrimOptions trim_options() const {
+    fdm::TrimOptions o;
+    o.max_iterations = max_iterations;
+    return o;
   }
 
   fdm::AircraftConfig load() const {
@@ -117,7 +125,8 @@ json trim_json(const fdm::TrimResult& t, const fdm::Trimmer& trimmer, double wei
                      {"power_hp", u::W_to_hp(t.main_power_W)},
                      {"ct", a.ct},
                      {"rotor_speed_radps", t.omega_radps},
-                     {"mean_lag_deg", u::rad_to_deg(a.mean_lag_rad)}};
+                     {"mean_lag_deg", u::rad_to_deg(a.mean_lag_rad)},
+                     {"periodicity_rad", a.max_blade_state_change}};
   j["tail_rotor"] = {{"thrust_N", a.tail_thrust_N},
                      {"power_W", a.tail_power_W},
                      {"power_hp", u::W_to_hp(a.tail_power_W)}};
@@ -197,7 +206,7 @@ CommandAction add_trim_command(CLI::App& app) {
   return [opt]() {
     const fdm::AircraftConfig cfg = opt->load();
     const fdm::Model model(cfg);
-    const fdm::Trimmer trimmer(model);
+    const fdm::Trimmer trimmer(model, opt->trim_options());
     const fdm::TrimResult t = trimmer.solve(opt->condition());
     const json j = trim_json(t, trimmer, cfg.gross_weight_N);
     if (opt->json) {
@@ -224,7 +233,7 @@ CommandAction add_linearize_command(CLI::App& app) {
   return [opt, schedule, out]() {
     const fdm::AircraftConfig cfg = opt->load();
     const fdm::Model model(cfg);
-    const fdm::Trimmer trimmer(model);
+    const fdm::Trimmer trimmer(model, opt->trim_options());
     json j;
     if (*schedule) {
       j["aircraft"] = cfg.name;

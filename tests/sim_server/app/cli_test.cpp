@@ -63,6 +63,14 @@ TEST(SimCli, RefusesBadInputBeforeWork) {
   EXPECT_NE(r.rc, 0);
 }
 
+TEST(SimCli, NonConvergenceExitsNonZeroWithResidualAndWhatWasTried) {
+  const CliRun r = run("trim " + aircraft + " --speed-kt 120 --max-iterations 1 --json");
+  EXPECT_EQ(r.rc, 3) << r.out;
+  EXPECT_NE(r.out.find("trim did not converge: residual"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("start 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"converged\": false"), std::string::npos) << r.out;
+}
+
 TEST(SimCli, LinearizeAndBench) {
   CliRun r = run("linearize " + aircraft + " --speed-kt 0 --json");
   ASSERT_EQ(r.rc, 0) << r.out;
