@@ -132,6 +132,9 @@ json trim_json(const fdm::TrimResult& t, const fdm::Trimmer& trimmer, double wei
                      {"power_hp", u::W_to_hp(a.tail_power_W)}};
   j["total_power_W"] = t.total_power_W;
   j["total_power_hp"] = u::W_to_hp(t.total_power_W);
+  // The trim holds rotor speed; it does not stop at the engine / transmission limit.
+  j["power_limit_hp"] = u::W_to_hp(trimmer.constant_speed_model().config().drive_train.max_power_W);
+  j["within_power_limit"] = t.total_power_W <= trimmer.constant_speed_model().config().drive_train.max_power_W;
   j["inflow"] = {{"lambda0", a.lambda0},
                  {"vi_mps", a.mean_induced_velocity_mps},
                  {"ground_effect_factor", a.ground_effect_factor}};

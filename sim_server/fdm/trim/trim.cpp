@@ -139,6 +139,43 @@ RevolutionAverage Trimmer::run_periodic(StateVector& x, const ModelInputs& in, i
 }
 
 TrimResult Trimmer::solve(const FlightCondition& fc, const TrimResult* start) const {
+  TrimResult res = solve_newton(fc, start);
+  if (res.converged || fc.speed_mps <= 0.0) {
+    return res;
+  }
+  const int n = static_cast<int>(std::ceil(units::mps_to_kt(fc.speed_mps) / 20.0));
+  FlightCondition step_fc = fc;
+  step_fc.speed_mps = 0.0;
+  step_fc.climb_mps = 0.0;
+  step_fc.turn_rate_radps = 0.0;
+  step_fc.sideslip_rad = 0.0;
+  TrimResult prev = solve_newton(step_fc, nullptr);
+  int total_iterations = res.iterations + prev.iterations;
+  for (int k = 1; k <= n && prev.converged; ++k) {
+    const double f = static_cast<double>(k) / n;
+    step_fc.speed_mps = f * fc.speed_mps;
+    step_fc.climb_mps = f * fc.climb_mps;
+    step_fc.turn_rate_radps = f * fc.turn_rate_radps;
+    step_fc.sideslip_rad = f * fc.sideslip_rad;
+    prev = solve_newton(step_fc, &prev);
+    total_iterations += prev.iterations;
+  }
+  std::ostringstream os;
+  os << "continuation from hover in " << n << " speed steps: "
+     << (prev.converged ? "converged" : "failed at " + fmt(units::mps_to_kt(step_fc.speed_mps)) + " kt");
+  if (prev.converged) {
+    std::vector<std::string> tried = res.tried;
+    tried.push_back(os.str());
+    prev.tried = tried;
+    prev.iterations = total_iterations;
+    return prev;
+  }
+  res.tried.push_back(os.str());
+  res.iterations = total_iterations;
+  return res;
+}
+
+TrimResult Trimmer::solve_newton(const FlightCondition& fc, const TrimResult* start) const {
   TrimResult res;
   res.condition = fc;
   const double d2r = units::rad_per_deg;

@@ -92,6 +92,9 @@ class Trimmer {
  public:
   Trimmer(const Model& model, TrimOptions options = {});
 
+  // Newton from `start` (if given), then from a generic guess; if both fail
+  // away from hover, by continuation: hover first, then the speed and climb
+  // rate in steps of at most 20 kt, each trim starting from the previous.
   TrimResult solve(const FlightCondition& fc, const TrimResult* start = nullptr) const;
 
   // Body state (velocity, attitude) of a flight condition at given attitudes.
@@ -105,6 +108,7 @@ class Trimmer {
   const TrimOptions& options() const { return m_opt; }
 
  private:
+  TrimResult solve_newton(const FlightCondition& fc, const TrimResult* start) const;
   Model m_model;  // a constant-rotor-speed copy of the caller's model
   TrimOptions m_opt;
   double m_dt_s;
