@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/aircraft/model.hpp (component order).
 #include "fdm/aircraft/model.hpp"
 
 #include <cmath>

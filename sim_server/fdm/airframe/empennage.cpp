@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/airframe/empennage.hpp (stabilator schedule, fin).
 #include "fdm/airframe/empennage.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/airframe/fuselage.hpp (GENHEL tables, wind axes).
 #include "fdm/airframe/fuselage.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/atmosphere/atmosphere.hpp (ISA).
 #include "fdm/atmosphere/atmosphere.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/body/rigid_body.hpp (Newton-Euler, quaternion).
 #include "fdm/body/rigid_body.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/controls/mixing.hpp.
 #include "fdm/controls/mixing.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/engine/drive_train.hpp.
 #include "fdm/engine/drive_train.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/inflow/pitt_peters.hpp (Pitt-Peters, Peters-HaQuang, Cheeseman-Bennett).
 #include "fdm/inflow/pitt_peters.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/rotor/airfoil.hpp.
 #include "fdm/rotor/airfoil.hpp"
 
 #include <algorithm>

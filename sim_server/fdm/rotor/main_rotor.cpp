@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/rotor/main_rotor.hpp (blade equations, section loads, frames).
 #include "fdm/rotor/main_rotor.hpp"
 
 #include <algorithm>

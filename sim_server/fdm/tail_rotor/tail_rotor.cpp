@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/tail_rotor/tail_rotor.hpp (Bailey, GENHEL form).
 #include "fdm/tail_rotor/tail_rotor.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/trim/linearize.hpp.
 #include "fdm/trim/linearize.hpp"
 
 #include <Eigen/Eigenvalues>

@@ -1,3 +1,4 @@
+// Equations, their sources and sign conventions: see fdm/trim/trim.hpp.
 #include "fdm/trim/trim.hpp"
 
 #include <Eigen/Dense>
