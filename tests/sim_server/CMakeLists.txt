@@ -14,7 +14,7 @@ target_compile_definitions(test_fdm_unit PRIVATE ${PILCFD_FDM_TEST_DEFS})
 
 pilcfd_add_gtest(NAME test_fdm_trim
   SOURCES fdm/trim_test.cpp
-  LIBS pilcfd::fdm pilcfd::common
+  LIBS pilcfd::fdm pilcfd::common nlohmann_json::nlohmann_json
   LABELS regression TIMEOUT 300)
 target_compile_definitions(test_fdm_trim PRIVATE ${PILCFD_FDM_TEST_DEFS})
 
