@@ -11,6 +11,7 @@ struct Table::State {
   std::string origin;
   toml::table root;
   std::set<std::string> used;
+  std::set<std::string> delegated;  // keys whose whole subtree another reader owns
 };
 
 namespace {
@@ -110,7 +111,10 @@ const void* Table::require(std::string_view key) const {
 
 bool Table::has(std::string_view key) const { return as_table(m_table)->contains(key); }
 
-void Table::mark_used(std::string_view key) const { m_state->used.insert(key_path(key)); }
+void Table::mark_used(std::string_view key) const {
+  m_state->used.insert(key_path(key));
+  m_state->delegated.insert(key_path(key));
+}
 
 double Table::number(std::string_view key, double min, double max) const {
   const toml::node& n = *as_node(require(key));
@@ -273,16 +277,18 @@ void Table::finish() const {
   std::string unknown;
   for (const auto& k : keys) {
     if (m_state->used.count(k) == 0) {
-      // A child of an unknown table is reported through its parent only.
-      bool parent_unknown = false;
+      // A child of an unknown table is reported through its parent only, and
+      // a child of a delegated key is its owner's business.
+      bool skip = false;
       for (std::size_t pos = k.find_last_of(".["); pos != std::string::npos && pos > 0;
            pos = k.find_last_of(".[", pos - 1)) {
-        if (m_state->used.count(k.substr(0, pos)) == 0) {
-          parent_unknown = true;
+        std::string parent = k.substr(0, pos);
+        if (m_state->used.count(parent) == 0 || m_state->delegated.count(parent) != 0) {
+          skip = true;
           break;
         }
       }
-      if (!parent_unknown) {
+      if (!skip) {
         unknown += (unknown.empty() ? "" : ", ") + k;
       }
     }

@@ -13,5 +13,6 @@ using CommandAction = std::function<int()>;
 CommandAction add_trim_command(CLI::App& app);
 CommandAction add_linearize_command(CLI::App& app);
 CommandAction add_bench_command(CLI::App& app);
+CommandAction add_run_command(CLI::App& app);  // run_command.cpp
 
 }  // namespace pilcfd::sim_app

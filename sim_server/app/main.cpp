@@ -9,7 +9,7 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"pilcfd-sim: UH-60A flight-dynamics model (trim, linearisation, benchmark)"};
+  CLI::App app{"pilcfd-sim: UH-60A flight-dynamics host (trim, linearisation, benchmark, scenario runs)"};
   app.require_subcommand(1);
   // The explicit command table.
   std::vector<std::pair<CLI::App*, pilcfd::sim_app::CommandAction>> commands;
@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(&pilcfd::sim_app::add_trim_command);
   add(&pilcfd::sim_app::add_linearize_command);
   add(&pilcfd::sim_app::add_bench_command);
+  add(&pilcfd::sim_app::add_run_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -73,10 +73,6 @@ Eigen::Matrix<double, R, C> matrix_from(const nlohmann::json& j, const std::stri
   Eigen::Matrix<double, R, C> m;
   for (int r = 0; r < R; ++r) {
     const auto& row = j[static_cast<std::size_t>(r)];
-    if (C == 1 && row.is_number()) {
-      m(r, 0) = row.get<double>();
-      continue;
-    }
     if (!row.is_array() || row.size() != C) {
       throw std::runtime_error(what + ": row " + std::to_string(r) + " must have " + std::to_string(C) + " numbers");
     }
@@ -108,8 +104,12 @@ LinearSchedule LinearSchedule::load(const std::filesystem::path& file) {
     try {
       LinearModel m;
       m.speed_kt = e.at("speed_kt").get<double>();
-      m.x_trim = matrix_from<9, 1>(e.at("x_trim"), where + ".x_trim");
-      m.u_trim_pct = matrix_from<4, 1>(e.at("u_trim_pct"), where + ".u_trim_pct");
+      // trim_state is written as one row of 9; the trim controls are the
+      // trim's controls_pct object.
+      m.x_trim = matrix_from<1, 9>(e.at("trim_state"), where + ".trim_state").transpose();
+      const auto& c = e.at("trim").at("controls_pct");
+      m.u_trim_pct << c.at("lateral").get<double>(), c.at("longitudinal").get<double>(),
+          c.at("collective").get<double>(), c.at("pedal").get<double>();
       m.a = matrix_from<9, 9>(e.at("A"), where + ".A");
       m.b = matrix_from<9, 4>(e.at("B"), where + ".B");
       models.push_back(m);

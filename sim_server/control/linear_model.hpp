@@ -46,7 +46,8 @@ AeroModel aero_model_from(const LinearModel& m, const MassProperties& mp, double
 class LinearSchedule {
  public:
   explicit LinearSchedule(std::vector<LinearModel> models);
-  // Reads the JSON written by `pilcfd-sim linearize --schedule`; throws
+  // Reads the JSON written by `pilcfd-sim linearize --schedule` (models[]:
+  // speed_kt, A, B, trim_state, trim.controls_pct); throws
   // std::runtime_error naming the file and the entry on a malformed one.
   static LinearSchedule load(const std::filesystem::path& file);
   LinearModel at(double speed_kt) const;

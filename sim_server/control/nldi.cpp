@@ -24,13 +24,19 @@ void NldiController::reset(const State& x) {
   m_pitch_filter.reset(x[THETA]);
   m_vz_filter.reset(vertical_speed(x));
   m_yaw_filter.reset(x[R]);
+  m_filtered_rates = x.segment<3>(P);
   m_attitude_integral.setZero();
   m_vz_integral = 0.0;
   m_yaw_integral = 0.0;
 }
 
-Controls NldiController::update(const State& x, const InnerCommand& cmd, const AeroModel& model, double dt_s) {
+Controls NldiController::update(const State& x_measured, const InnerCommand& cmd, const AeroModel& model,
+                                double dt_s) {
   const NldiGains& k = m_gains;
+  // Body rates through the rotor-vibration filter (see rate_filter_tau_s).
+  m_filtered_rates += (x_measured.segment<3>(P) - m_filtered_rates) * (dt_s / (k.rate_filter_tau_s + dt_s));
+  State x = x_measured;
+  x.segment<3>(P) = m_filtered_rates;
   m_roll_filter.update(cmd.roll_rad, dt_s);
   m_pitch_filter.update(cmd.pitch_rad, dt_s);
   m_vz_filter.update(cmd.vz_mps, dt_s);

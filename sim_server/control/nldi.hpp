@@ -12,6 +12,7 @@
 // the integral of that, with gains placing the error dynamics at
 // (s^2 + 2 zeta wn s + wn^2)(s + a): attitude command / attitude hold.
 // Vertical speed and yaw rate: proportional + integral, poles (s + b)(s + c).
+// Measured body rates pass a first-order filter first (rate_filter_tau_s).
 // Limits: the controls are clamped to 0..100 %; while any control is at a
 // limit the integrators hold (conditional integration) and each integrator
 // has its own bound.
@@ -23,9 +24,9 @@
 namespace pilcfd::control {
 
 struct NldiGains {
-  double attitude_wn_radps = 3.0;
+  double attitude_wn_radps = 2.0;
   double attitude_zeta = 0.9;
-  double attitude_integral_pole_radps = 0.5;
+  double attitude_integral_pole_radps = 0.4;
   double vz_bandwidth_radps = 1.5;
   double vz_integral_pole_radps = 0.3;
   double yaw_bandwidth_radps = 2.0;
@@ -36,8 +37,14 @@ struct NldiGains {
   double attitude_rate_limit_radps = 0.6;
   double vz_filter_tau_s = 0.6;
   double yaw_filter_tau_s = 0.3;
+  // First-order filter on the measured body rates. They carry the rotor's
+  // 4/rev vibration (108 rad/s) and the quasi-static linear models know
+  // nothing of the flap lag; without it the pitch loop of the UH-60A model
+  // rings at about 35 rad/s for attitude bandwidths above 1.5 rad/s. 0.04 s
+  // keeps the loop stable to wn = 2.5 rad/s (measured with hover_hold).
+  double rate_filter_tau_s = 0.04;
   // Integrator bounds.
-  double attitude_integral_limit_rads = 0.5;
+  double attitude_integral_limit_rads = 2.0;
   double vz_integral_limit_m = 5.0;
   double yaw_integral_limit_rad = 0.5;
 };
@@ -85,6 +92,7 @@ class NldiController {
   ControlLimits m_limits;
   SecondOrderFilter m_roll_filter, m_pitch_filter;
   FirstOrderFilter m_vz_filter, m_yaw_filter;
+  Eigen::Vector3d m_filtered_rates = Eigen::Vector3d::Zero();
   Eigen::Vector2d m_attitude_integral = Eigen::Vector2d::Zero();
   double m_vz_integral = 0.0;
   double m_yaw_integral = 0.0;

@@ -97,3 +97,12 @@ TEST(Config, FilePathIsRelativeToTheFile) {
   EXPECT_EQ(t.file_path("aircraft"), dir / "../data/uh60a");
   std::filesystem::remove_all(dir);
 }
+
+TEST(Config, DelegatedSectionsAreLeftToTheirOwner) {
+  auto t = Table::parse("a = 1\n[cfd.grid]\nspacing_ft = 4\n[other]\nb = 2\n", "s.toml");
+  t.number("a", 0, 10);
+  t.mark_used("cfd");
+  auto msg = error_of([&] { t.finish(); });
+  EXPECT_EQ(msg.find("cfd"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("other"), std::string::npos) << msg;
+}

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "peer_process.hpp"
+#include "child_process.hpp"
 #include "pilcfd/net/domain_config.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "pilcfd/net/telemetry.hpp"

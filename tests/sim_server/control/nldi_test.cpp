@@ -198,21 +198,36 @@ TEST(Nldi, VerticalSpeedAndYawRateCommandsAreTracked) {
 }
 
 TEST(Nldi, PidCompensationCoversAWrongModel) {
-  // The controller's control derivatives are 25 % too large and its model of
-  // the trim is off: the integrators must still take the error to zero.
+  // The controller's control derivatives are 25 % too large and its trim
+  // collective is 4 % off. Holding the trim attitude, the integrators must
+  // take the steady errors to zero; a roll step must still be followed.
   MassProperties mp = uh60_mass();
-  Plant plant{hover_aero(), mp, hover_aero().x_trim};
-  NldiController ctl(mp, g0);
   AeroModel wrong = aero_model_from(linearise(hover_aero(1.25), mp), mp, g0);
   wrong.u_trim_pct[COL] += 4.0;
-  auto hist = fly_inner(plant, ctl, wrong, 25.0, [&](double t) {
-    InnerCommand c;
-    c.roll_rad = plant.aero.x_trim[PHI] + (t > 2 ? 5.0 * deg : 0.0);
-    c.pitch_rad = plant.aero.x_trim[THETA];
-    return c;
-  });
-  EXPECT_NEAR(hist.back()[PHI] - plant.aero.x_trim[PHI], 5.0 * deg, 0.2 * deg);
-  EXPECT_NEAR(vertical_speed(hist.back()), 0.0, 0.05);
+  {
+    Plant plant{hover_aero(), mp, hover_aero().x_trim};
+    NldiController ctl(mp, g0);
+    auto hist = fly_inner(plant, ctl, wrong, 30.0, [&](double) {
+      InnerCommand c;
+      c.roll_rad = plant.aero.x_trim[PHI];
+      c.pitch_rad = plant.aero.x_trim[THETA];
+      return c;
+    });
+    EXPECT_NEAR(hist.back()[PHI], plant.aero.x_trim[PHI], 0.02 * deg);
+    EXPECT_NEAR(hist.back()[THETA], plant.aero.x_trim[THETA], 0.02 * deg);
+    EXPECT_NEAR(vertical_speed(hist.back()), 0.0, 0.02);
+  }
+  {
+    Plant plant{hover_aero(), mp, hover_aero().x_trim};
+    NldiController ctl(mp, g0);
+    auto hist = fly_inner(plant, ctl, wrong, 8.0, [&](double t) {
+      InnerCommand c;
+      c.roll_rad = plant.aero.x_trim[PHI] + (t > 1 ? 5.0 * deg : 0.0);
+      c.pitch_rad = plant.aero.x_trim[THETA];
+      return c;
+    });
+    EXPECT_NEAR(hist.back()[PHI] - plant.aero.x_trim[PHI], 5.0 * deg, 0.5 * deg);
+  }
 }
 
 TEST(Nldi, IntegratorsHoldWhileAControlIsSaturated) {

@@ -64,7 +64,8 @@ class Table {
   // An array of tables ([[key]] in TOML).
   std::vector<Table> tables(std::string_view key) const;
 
-  // Marks a key as read without reading it (for keys handled elsewhere).
+  // Marks a key and everything under it as handled elsewhere (a section
+  // another program reads strictly itself).
   void mark_used(std::string_view key) const;
   // Throws ConfigError listing every key in the whole file never read.
   void finish() const;

@@ -1,5 +1,5 @@
 #pragma once
-// Starts the net_peer program as a child process with its stdout on a pipe,
+// Starts a program (by default the net_peer program) as a child process with its stdout on a pipe,
 // waits for its "ready" line, and collects its exit status and result line.
 
 #include <fcntl.h>
@@ -18,7 +18,12 @@ namespace pilcfd::test {
 
 class PeerProcess {
  public:
-  explicit PeerProcess(std::vector<std::string> args) {
+#ifdef PILCFD_NET_PEER
+  // Starts net_peer (PILCFD_NET_PEER, set by CMake for the net tests) with `args`.
+  explicit PeerProcess(std::vector<std::string> args) : PeerProcess(PILCFD_NET_PEER, std::move(args)) {}
+#endif
+  // Starts any program with `args`.
+  PeerProcess(std::string exe, std::vector<std::string> args) {
     int fds[2];
     if (pipe(fds) != 0) {
       throw std::runtime_error("pipe failed");
@@ -32,7 +37,6 @@ class PeerProcess {
       close(fds[0]);
       close(fds[1]);
       std::vector<char*> argv;
-      std::string exe = PILCFD_NET_PEER;  // set by CMake
       argv.push_back(exe.data());
       for (auto& a : args) {
         argv.push_back(a.data());

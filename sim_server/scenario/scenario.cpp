@@ -1,0 +1,161 @@
+#include "scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "pilcfd/common/config.hpp"
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::scenario {
+
+namespace u = pilcfd::units;
+using config::Table;
+
+namespace {
+
+const std::vector<std::string> k_flight_checks = {"max_position_error_ft", "rms_position_error_ft",
+                                                  "max_attitude_excursion_deg", "final_position_error_ft",
+                                                  "max_height_error_ft"};
+const std::vector<std::string> k_sweep_checks = {"power_bucket_speed_kt"};
+
+Eigen::Vector3d ned_from(double north_ft, double east_ft, double height_ft) {
+  return {u::ft_to_m(north_ft), u::ft_to_m(east_ft), -u::ft_to_m(height_ft)};
+}
+
+void load_flight(const Table& root, Scenario& s) {
+  Table init = root.table("initial");
+  s.initial_speed_mps = u::kt_to_mps(init.number_or("speed_kt", 0.0, 0, 150));
+  s.initial_height_m = u::ft_to_m(init.number("height_ft", -500, 10'000));
+  s.initial_heading_rad = u::deg_to_rad(init.number_or("heading_deg", 0.0, -360, 360));
+  s.initial_climb_mps = u::mps_per_fpm * init.number_or("climb_fpm", 0.0, -2'000, 2'000);
+  if (s.ground_altitude_m && s.origin_altitude_m + s.initial_height_m <= *s.ground_altitude_m + 1.0) {
+    throw init.error("height_ft", "the CG must start above the ground at environment.ground_altitude_ft");
+  }
+
+  Table phases = root.table("phases");
+  s.freeze_s = phases.number_or("freeze_s", 0.0, 0, 60);
+  s.free_flight_s = phases.number("free_flight_s", 0.01, 3'600);
+
+  if (auto coupling = root.table_opt("coupling")) {
+    std::string cmode = coupling->choice_or("mode", "none", {"none", "oneway", "full"});
+    if (cmode != "none") {
+      throw coupling->error("mode", "\"" + cmode +
+                                        "\" needs the CFD coupling, which is not built yet; allowed now: \"none\"");
+    }
+  }
+
+  Table ctl = root.table("controller");
+  std::string mode = ctl.choice("mode", {"position_hold", "trajectory", "piloted"});
+  s.controller = mode == "trajectory" ? ControllerMode::trajectory
+                 : mode == "piloted"  ? ControllerMode::piloted
+                                      : ControllerMode::position_hold;
+  if (s.controller == ControllerMode::trajectory) {
+    auto points = root.table("trajectory").tables("points");
+    if (points.size() < 2) {
+      throw root.error("trajectory.points", "a trajectory needs at least 2 points");
+    }
+    for (const auto& p : points) {
+      Waypoint w;
+      w.t_s = p.number("t_s", 0, 3'600);
+      w.position_ned_m = ned_from(p.number_or("north_ft", 0, -1e5, 1e5), p.number_or("east_ft", 0, -1e5, 1e5),
+                                  p.number("height_ft", -500, 10'000));
+      double spd = u::kt_to_mps(p.number_or("ground_speed_kt", 0, 0, 150));
+      double track = u::deg_to_rad(p.number_or("track_deg", 0, -360, 360));
+      w.velocity_ned_mps = {spd * std::cos(track), spd * std::sin(track),
+                            -u::mps_per_fpm * p.number_or("climb_fpm", 0, -2'000, 2'000)};
+      if (!s.trajectory.empty() && w.t_s <= s.trajectory.back().t_s) {
+        throw p.error("t_s", "trajectory times must increase");
+      }
+      s.trajectory.push_back(w);
+    }
+    if (s.trajectory.front().t_s != 0.0) {
+      throw points.front().error("t_s", "the first trajectory point is at t_s = 0 (the start of free flight)");
+    }
+  } else if (root.has("trajectory")) {
+    throw root.error("trajectory", "only used with controller.mode = \"trajectory\"");
+  }
+
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  Table root = Table::load(file);
+  Scenario s;
+  s.file = file;
+  {
+    std::ifstream in(file);
+    std::ostringstream os;
+    os << in.rdbuf();
+    s.text = os.str();
+  }
+  s.name = root.string("name");
+  s.description = root.string_or("description", "");
+
+  // Owned by pilcfd-cfd-solver, which reads them strictly.
+  for (const char* k : {"cfd", "geometry", "sources"}) {
+    if (root.has(k)) root.mark_used(k);
+  }
+
+  Table aircraft = root.table("aircraft");
+  s.aircraft_dir = aircraft.file_path("data_dir");
+  if (aircraft.has("weight_lb")) {
+    s.weight_N = u::lbf_to_N(aircraft.number("weight_lb", 10'000, 24'000));
+  }
+
+  Table env = root.table("environment");
+  s.origin_altitude_m = u::ft_to_m(env.number_or("altitude_ft", 0.0, -1'000, 20'000));
+  if (env.has("ground_altitude_ft")) {
+    s.ground_altitude_m = u::ft_to_m(env.number("ground_altitude_ft", -1'000, 20'000));
+  }
+  s.latitude_deg = env.number_or("latitude_deg", 0.0, -90, 90);
+  s.longitude_deg = env.number_or("longitude_deg", 0.0, -180, 180);
+  if (env.number_or("wind_speed_kt", 0.0, 0, 100) != 0.0) {
+    throw env.error("wind_speed_kt", "a steady wind at the start (trim in wind) is not supported yet; "
+                                     "allowed: 0, with gusts as [[disturbances]] kind = \"wind_step\"");
+  }
+
+  if (root.has("trim_sweep")) {
+    Table sweep = root.table("trim_sweep");
+    for (double kt : sweep.numbers("speeds_kt", 0, 150, 1, 40)) {
+      s.sweep_speeds_mps.push_back(u::kt_to_mps(kt));
+    }
+    for (const char* k : {"initial", "phases", "controller", "trajectory", "disturbances"}) {
+      if (root.has(k)) throw root.error(k, "not used by a [trim_sweep] scenario");
+    }
+  } else {
+    load_flight(root, s);
+  }
+  if (root.has("disturbances")) {
+    for (const auto& d : root.tables("disturbances")) {
+      d.choice("kind", {"wind_step"});
+      WindStep w;
+      w.start_s = d.number("start_s", 0, 3'600);
+      w.velocity_ned_mps = {u::ft_to_m(d.number_or("north_fps", 0, -100, 100)),
+                            u::ft_to_m(d.number_or("east_fps", 0, -100, 100)),
+                            u::ft_to_m(d.number_or("down_fps", 0, -100, 100))};
+      s.wind_steps.push_back(w);
+    }
+  }
+
+  if (root.has("checks")) {
+    for (const auto& c : root.tables("checks")) {
+      Check k;
+      k.name = c.choice("name", s.sweep_speeds_mps.empty() ? k_flight_checks : k_sweep_checks);
+      k.limit = c.number("max", 0, 1e6);
+      k.min = c.number_or("min", -1e300, -1e6, k.limit);
+      k.after_s = c.number_or("after_s", 0, 0, 3'600);
+      s.checks.push_back(k);
+    }
+  }
+
+  if (root.has("output")) {
+    Table out = root.table("output");
+    out.number_or("rate_hz", 100, 100, 100);  // one row per 0.01 s step
+  }
+  root.finish();
+  return s;
+}
+
+}  // namespace pilcfd::scenario

@@ -1,0 +1,78 @@
+#pragma once
+// The flight side of a scenario file (scenarios.md): aircraft and loading,
+// environment, initial condition, phases, controller and trajectory,
+// disturbances, outputs and the scenario's own pass/fail checks. Units are
+// in the key names; everything here is SI. Sections owned by the CFD side
+// ([cfd], [geometry], [sources]) are left to pilcfd-cfd-solver, which checks
+// them strictly itself.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pilcfd::scenario {
+
+enum class ControllerMode { position_hold, trajectory, piloted };
+enum class CouplingMode { none, oneway, full };
+
+// A timed point of a reference path; between points the path is a cubic
+// Hermite in position and velocity (C1, acceleration piecewise linear).
+struct Waypoint {
+  double t_s = 0.0;
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
+};
+
+// A step change of the wind (a gust front), NED air velocity added from start_s.
+struct WindStep {
+  double start_s = 0.0;
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
+};
+
+struct Check {
+  std::string name;  // max_position_error_ft, rms_position_error_ft, max_attitude_excursion_deg, ...
+  double limit = 0.0;  // the value must be <= limit
+  double min = -1e300; // and >= min (for range checks such as power_bucket_speed_kt)
+  double after_s = 0.0;  // evaluated over free-flight time >= after_s
+};
+
+struct Scenario {
+  std::filesystem::path file;
+  std::string text;  // the file as read, echoed into summary.json
+  std::string name;
+  std::string description;
+
+  std::filesystem::path aircraft_dir;
+  std::optional<double> weight_N;
+
+  double origin_altitude_m = 0.0;  // MSL altitude of the NED origin
+  std::optional<double> ground_altitude_m;  // flat ground, MSL; none: out of ground effect
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+
+  double initial_speed_mps = 0.0;
+  double initial_height_m = 0.0;  // CG above the origin
+  double initial_heading_rad = 0.0;
+  double initial_climb_mps = 0.0;
+
+  double freeze_s = 0.0;
+  double free_flight_s = 0.0;
+
+  ControllerMode controller = ControllerMode::position_hold;
+  CouplingMode coupling = CouplingMode::none;
+  std::vector<Waypoint> trajectory;  // controller = trajectory
+  std::vector<WindStep> wind_steps;
+  std::vector<Check> checks;
+  // A [trim_sweep] scenario: level-flight trims at these airspeeds instead of a flight.
+  std::vector<double> sweep_speeds_mps;
+
+  double duration_s() const { return freeze_s + free_flight_s; }
+};
+
+// Reads and checks a scenario file; throws pilcfd::config::ConfigError naming
+// the file, the key and the allowed range.
+Scenario load_scenario(const std::filesystem::path& file);
+
+}  // namespace pilcfd::scenario

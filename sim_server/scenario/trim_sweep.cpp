@@ -1,0 +1,106 @@
+#include "trim_sweep.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "pilcfd/common/units.hpp"
+
+namespace pilcfd::scenario {
+
+namespace u = pilcfd::units;
+
+std::vector<SweepPoint> run_trim_sweep(const Scenario& sc) {
+  fdm::AircraftConfig cfg = fdm::load_aircraft(sc.aircraft_dir);
+  if (sc.weight_N) {
+    fdm::set_gross_weight(cfg, *sc.weight_N, sc.file.string() + ": aircraft.weight_lb");
+  }
+  fdm::Model model(cfg);
+  fdm::Trimmer trimmer(model);
+  std::vector<SweepPoint> out;
+  const fdm::TrimResult* previous = nullptr;
+  for (double v : sc.sweep_speeds_mps) {
+    fdm::FlightCondition fc;
+    fc.speed_mps = v;
+    fc.altitude_m = sc.origin_altitude_m;
+    SweepPoint p;
+    p.speed_kt = u::mps_to_kt(v);
+    p.trim = trimmer.solve(fc, previous);
+    out.push_back(p);
+    previous = out.back().trim.converged ? &out.back().trim : nullptr;
+  }
+  return out;
+}
+
+namespace {
+
+void atomic_write(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path tmp = path;
+  tmp += ".partial";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f) throw std::runtime_error(tmp.string() + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+nlohmann::json write_trim_sweep(const Scenario& sc, const std::vector<SweepPoint>& points,
+                                const std::filesystem::path& dir, double wall_s) {
+  std::filesystem::create_directories(dir);
+  std::string csv =
+      "speed_kt,converged,residual,lateral_pct,longitudinal_pct,collective_pct,pedal_pct,roll_deg,pitch_deg,"
+      "main_rotor_power_hp,total_power_hp,main_rotor_thrust_N,tail_rotor_thrust_N\n";
+  nlohmann::json rows = nlohmann::json::array();
+  double best_power = 1e300;
+  double bucket_kt = -1.0;
+  bool all_converged = true;
+  for (const auto& p : points) {
+    const auto& t = p.trim;
+    char line[512];
+    std::snprintf(line, sizeof line, "%.1f,%d,%.3e,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f\n", p.speed_kt,
+                  t.converged ? 1 : 0, t.residual, t.controls.lateral, t.controls.longitudinal, t.controls.collective,
+                  t.controls.pedal, u::rad_to_deg(t.roll_rad), u::rad_to_deg(t.pitch_rad), u::W_to_hp(t.main_power_W),
+                  u::W_to_hp(t.total_power_W), t.average.thrust_N, t.average.tail_thrust_N);
+    csv += line;
+    all_converged = all_converged && t.converged;
+    if (t.converged && t.total_power_W < best_power) {
+      best_power = t.total_power_W;
+      bucket_kt = p.speed_kt;
+    }
+    rows.push_back({{"speed_kt", p.speed_kt},
+                    {"converged", t.converged},
+                    {"residual", t.residual},
+                    {"controls_pct",
+                     {{"lateral", t.controls.lateral},
+                      {"longitudinal", t.controls.longitudinal},
+                      {"collective", t.controls.collective},
+                      {"pedal", t.controls.pedal}}},
+                    {"attitude_deg", {{"roll", u::rad_to_deg(t.roll_rad)}, {"pitch", u::rad_to_deg(t.pitch_rad)}}},
+                    {"total_power_hp", u::W_to_hp(t.total_power_W)}});
+  }
+  nlohmann::json j;
+  j["scenario"] = {{"name", sc.name}, {"file", sc.file.string()}, {"description", sc.description}, {"text", sc.text}};
+  j["kind"] = "trim_sweep";
+  j["coupling"] = "none";
+  j["trims"] = rows;
+  j["power_bucket_speed_kt"] = bucket_kt;
+  j["all_converged"] = all_converged;
+  j["wall_time_s"] = wall_s;
+  nlohmann::json checks = nlohmann::json::array();
+  bool passed = all_converged;
+  for (const auto& c : sc.checks) {
+    bool ok = bucket_kt >= c.min && bucket_kt <= c.limit;
+    checks.push_back({{"name", c.name}, {"value", bucket_kt}, {"min", c.min}, {"limit", c.limit}, {"passed", ok}});
+    passed = passed && ok;
+  }
+  j["checks"] = checks;
+  j["passed"] = passed;
+  atomic_write(dir / "trim_sweep.csv", csv);
+  atomic_write(dir / "summary.json", j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace pilcfd::scenario

@@ -1,0 +1,85 @@
+// Functional: pilcfd-sim as a DDS node in a piloted run. This test is the
+// cockpit: it publishes a scripted PilotInput stream at 50 Hz (centred, then
+// a lateral stick step), reads AircraftState, sees the commanded roll
+// attitude reached per the ACAH response, then stops the stream and sees the
+// controller hold (inceptor_hold set, attitude back to level, height held).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <optional>
+
+#include "child_process.hpp"
+#include "pilcfd/net/entities.hpp"
+
+using namespace pilcfd;
+using namespace std::chrono_literals;
+
+TEST(PilotedNode, StickStepGivesRollAttitudeAndLossOfStreamGivesHold) {
+  setenv("PILCFD_DDS_DOMAIN", std::to_string(1 + getpid() % 200).c_str(), 1);
+  std::string out_dir = ::testing::TempDir() + "pilcfd_piloted_" + std::to_string(getpid());
+  test::PeerProcess sim(PILCFD_SIM, {"run", std::string(PILCFD_SCENARIOS) + "/piloted_hover.toml", "--pace",
+                                     "realtime", "--out", out_dir});
+  net::SteadyClock clock;
+  net::Participant p("pilcfd-test-cockpit");
+  net::Topic<msg::PilotInput> pilot_topic(p);
+  net::Topic<msg::AircraftState> state_topic(p);
+  net::Topic<msg::SimCommand> command_topic(p);
+  net::Writer<msg::PilotInput> pilot(p, pilot_topic, clock);
+  net::Reader<msg::AircraftState> state(p, state_topic);
+  net::Writer<msg::SimCommand> command(p, command_topic, clock);
+  ASSERT_TRUE(state.wait_for_writers(1, 30s)) << "pilcfd-sim did not start publishing";
+
+  std::optional<msg::AircraftState> last;
+  auto drain = [&] {
+    state.take([&](const msg::AircraftState& s) { last = s; });
+  };
+  // Flies `seconds` with the stick at `lateral` (or no stream when nullopt).
+  auto fly = [&](std::optional<float> lateral, double seconds) {
+    auto until = clock.now() + std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(seconds));
+    net::PeriodicLoop loop(clock, 20ms);
+    while (clock.now() < until) {
+      loop.wait_next();
+      if (lateral) {
+        msg::PilotInput in{};
+        in.lateral = *lateral;
+        in.collective = 0.5f;  // in the detent: altitude hold
+        in.inceptor_sample_time_ns = clock.now().count();
+        pilot.write(in, net::Nanoseconds{0});
+      }
+      drain();
+    }
+  };
+
+  fly(0.0f, 3.0);  // centred stick: hover
+  ASSERT_TRUE(last.has_value());
+  ASSERT_EQ(last->phase, pilcfd_msg_PHASE_FREE_FLIGHT);
+  EXPECT_FALSE(last->inceptor_hold);
+  double roll_trim = last->euler_rad[0];
+  double height0 = -last->position_ned_m[2];
+
+  // Lateral stick 1/3 right: 10 deg of roll attitude commanded (30 deg full stick).
+  fly(1.0f / 3.0f, 5.0);
+  ASSERT_TRUE(last.has_value());
+  double roll_step_deg = (last->euler_rad[0] - roll_trim) * 180.0 / M_PI;
+  EXPECT_NEAR(roll_step_deg, 10.0, 1.5) << "ACAH: the roll attitude follows the stick";
+  EXPECT_FALSE(last->inceptor_hold);
+  EXPECT_GT(last->pilot_input_sequence, 0u);
+
+  // The stream stops: within the 0.25 s timeout the controller holds.
+  fly(std::nullopt, 6.0);
+  ASSERT_TRUE(last.has_value());
+  EXPECT_TRUE(last->inceptor_hold) << "AircraftState must say the inceptor is lost";
+  EXPECT_EQ(last->pilot_input_sequence, 0u);
+  EXPECT_NEAR((last->euler_rad[0] - roll_trim) * 180.0 / M_PI, 0.0, 2.0) << "attitude back to level";
+  EXPECT_NEAR(-last->position_ned_m[2], height0, 3.0) << "height held";
+
+  // End the run cleanly.
+  msg::SimCommand stop{};
+  net::set_string(stop.target, "*");
+  stop.kind = pilcfd_msg_CMD_STOP;
+  net::set_string(stop.argument, "test done");
+  command.write(stop, net::Nanoseconds{0});
+  int rc = sim.wait_exit(20s);
+  EXPECT_EQ(rc, 4) << "a stopped run exits 4 and says so in summary.json";
+}

@@ -1,0 +1,154 @@
+// Regression runs of pilcfd-sim run: the scenarios' own tolerances asserted on
+// the summary.json they produce, determinism (the same scenario twice, and
+// lockstep against scaled:5, give identical time histories), and refusal of
+// bad input before any output is written.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path run_dir(const std::string& name) {
+  fs::path d = fs::path(::testing::TempDir()) / ("pilcfd_runs_" + std::to_string(getpid())) / name;
+  fs::remove_all(d);
+  return d;
+}
+
+// Runs pilcfd-sim with arguments; returns the exit code, output in `out`.
+int sim(const std::string& args, std::string* out = nullptr) {
+  std::string cmd = std::string(PILCFD_SIM) + " " + args + " 2>&1";
+  FILE* f = popen(cmd.c_str(), "r");
+  std::string text;
+  char buf[4096];
+  while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) text += buf;
+  int status = f != nullptr ? pclose(f) : -1;
+  if (out != nullptr) *out = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+// timeseries.csv without its last column (step_wall_s, the one machine-dependent value).
+std::vector<std::string> history(const fs::path& dir) {
+  std::ifstream in(dir / "timeseries.csv");
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+std::string scenario(const std::string& name) { return std::string(PILCFD_SCENARIOS) + "/" + name; }
+
+class RunRegression : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // A private DDS domain: the run publishes AircraftState and Telemetry.
+    setenv("PILCFD_DDS_DOMAIN", std::to_string(1 + getpid() % 200).c_str(), 1);
+  }
+};
+
+}  // namespace
+
+TEST_F(RunRegression, HoverHoldKeepsPositionAndAttitudeThroughTheGust) {
+  auto dir = run_dir("hover_hold");
+  std::string out;
+  ASSERT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + dir.string(), &out), 0) << out;
+  auto s = summary(dir);
+  EXPECT_TRUE(s["passed"].get<bool>());
+  EXPECT_LT(s["max_position_error_ft"].get<double>(), 5.0);
+  EXPECT_LT(s["max_attitude_excursion_deg"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(s["duration_s"].get<double>(), 30.0);
+  EXPECT_EQ(s["checks"].size(), 2u);
+  // The gust did something: the aircraft was displaced, then brought back.
+  EXPECT_GT(s["max_position_error_ft"].get<double>(), 0.5);
+  EXPECT_LT(s["final_position_error_ft"].get<double>(), s["max_position_error_ft"].get<double>());
+  // One row per 0.01 s step plus the header.
+  EXPECT_EQ(history(dir).size(), 3001u);
+  EXPECT_FALSE(fs::exists(dir / "timeseries.csv.partial"));
+}
+
+TEST_F(RunRegression, AccelerationAndApproachTrackTheirPaths) {
+  for (const char* name : {"accel_10kt", "approach"}) {
+    auto dir = run_dir(name);
+    std::string out;
+    ASSERT_EQ(sim("run " + scenario(std::string(name) + ".toml") + " --out " + dir.string(), &out), 0) << out;
+    auto s = summary(dir);
+    EXPECT_TRUE(s["passed"].get<bool>()) << name;
+    EXPECT_LT(s["max_position_error_ft"].get<double>(), 5.0) << name;
+    // Faster than real time by a wide margin (headless, lockstep).
+    EXPECT_GT(s["real_time_factor"].get<double>(), 1.0) << name;
+  }
+}
+
+TEST_F(RunRegression, SameScenarioTwiceIsBitIdentical) {
+  auto a = run_dir("det_a");
+  auto b = run_dir("det_b");
+  ASSERT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + a.string()), 0);
+  ASSERT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + b.string()), 0);
+  auto ha = history(a);
+  auto hb = history(b);
+  ASSERT_EQ(ha.size(), hb.size());
+  for (std::size_t i = 0; i < ha.size(); ++i) {
+    ASSERT_EQ(ha[i], hb[i]) << "row " << i;
+  }
+}
+
+TEST_F(RunRegression, LockstepAndScaledPaceFlyTheSame) {
+  auto a = run_dir("pace_lockstep");
+  auto b = run_dir("pace_scaled");
+  ASSERT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + a.string() + " --pace lockstep"), 0);
+  std::string out;
+  ASSERT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + b.string() + " --pace scaled:5", &out), 0) << out;
+  EXPECT_EQ(history(a), history(b));
+  auto sb = summary(b);
+  // Paced at 5 x real time: 30 s of flight in about 6 s of wall time.
+  EXPECT_NEAR(sb["real_time_factor"].get<double>(), 5.0, 1.0);
+}
+
+TEST_F(RunRegression, TrimSweepShowsThePowerBucket) {
+  auto dir = run_dir("sweep");
+  std::string out;
+  ASSERT_EQ(sim("run " + scenario("level_trim_sweep.toml") + " --out " + dir.string(), &out), 0) << out;
+  auto s = summary(dir);
+  EXPECT_TRUE(s["all_converged"].get<bool>());
+  double bucket = s["power_bucket_speed_kt"].get<double>();
+  EXPECT_GE(bucket, 40.0);
+  EXPECT_LE(bucket, 100.0);
+  EXPECT_TRUE(fs::exists(dir / "trim_sweep.csv"));
+}
+
+TEST_F(RunRegression, BadInputIsRefusedBeforeAnyOutput) {
+  auto dir = run_dir("bad");
+  fs::create_directories(dir);
+  auto bad = dir / "bad.toml";
+  {
+    std::ifstream in(scenario("hover_hold.toml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string t = ss.str();
+    t.replace(t.find("free_flight_s = 30"), 18, "free_flight_s = -3");
+    std::ofstream(bad) << t;
+  }
+  auto out_dir = dir / "out";
+  std::string out;
+  EXPECT_EQ(sim("run " + bad.string() + " --out " + out_dir.string(), &out), 2);
+  EXPECT_NE(out.find("phases.free_flight_s"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(out_dir)) << "a refused run must leave nothing behind";
+  EXPECT_EQ(sim("run " + scenario("hover_hold.toml") + " --pace warp:3 --out " + out_dir.string(), &out), 2);
+  EXPECT_NE(out.find("--pace"), std::string::npos) << out;
+  EXPECT_EQ(sim("run " + scenario("piloted_hover.toml") + " --out " + out_dir.string(), &out), 2);
+  EXPECT_NE(out.find("needs --pace realtime"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(out_dir));
+}

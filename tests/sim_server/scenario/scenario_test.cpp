@@ -1,0 +1,149 @@
+// The scenario loader (strict) and the reference trajectory.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "pilcfd/common/config.hpp"
+#include "scenario.hpp"
+#include "trajectory.hpp"
+
+using namespace pilcfd::scenario;
+using pilcfd::config::ConfigError;
+
+namespace {
+
+std::filesystem::path write_case(const std::string& name, const std::string& text) {
+  auto dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_scenario_test";
+  std::filesystem::create_directories(dir);
+  auto p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* k_base = R"(
+name = "t"
+[aircraft]
+data_dir = "aircraft"
+[environment]
+altitude_ft = 0
+[initial]
+height_ft = 200
+[phases]
+free_flight_s = 10
+[controller]
+mode = "position_hold"
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    load_scenario(write_case("case.toml", text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ScenarioLoader, ReadsTheShippedScenarios) {
+  for (const char* f : {"hover_hold.toml", "accel_10kt.toml", "approach.toml", "piloted_hover.toml",
+                        "level_trim_sweep.toml"}) {
+    Scenario s = load_scenario(std::filesystem::path(PILCFD_SCENARIOS) / f);
+    EXPECT_FALSE(s.name.empty()) << f;
+    EXPECT_TRUE(std::filesystem::exists(s.aircraft_dir / "aircraft.toml")) << f;
+  }
+  Scenario h = load_scenario(std::filesystem::path(PILCFD_SCENARIOS) / "hover_hold.toml");
+  ASSERT_EQ(h.wind_steps.size(), 1u);
+  EXPECT_NEAR(h.wind_steps[0].velocity_ned_mps[1], 10 * 0.3048, 1e-12);  // 10 ft/s from the west
+  EXPECT_NEAR(h.initial_height_m, 200 * 0.3048, 1e-12);
+  EXPECT_DOUBLE_EQ(h.duration_s(), 30.0);
+}
+
+TEST(ScenarioLoader, MinimalScenarioLoads) {
+  Scenario s = load_scenario(write_case("ok.toml", k_base));
+  EXPECT_EQ(s.controller, ControllerMode::position_hold);
+  EXPECT_EQ(s.coupling, CouplingMode::none);
+  EXPECT_EQ(s.aircraft_dir, s.file.parent_path() / "aircraft");
+}
+
+TEST(ScenarioLoader, UnknownKeyIsRefusedByName) {
+  auto msg = error_of(std::string(k_base) + "[initial.extra]\nx = 1\n");
+  EXPECT_NE(msg.find("initial.extra"), std::string::npos) << msg;
+  msg = error_of(std::string(k_base) + "duration = 30\n");
+  EXPECT_NE(msg.find("duration"), std::string::npos) << msg;
+}
+
+TEST(ScenarioLoader, OutOfRangeNamesTheKeyAndTheRange) {
+  std::string t = k_base;
+  t.replace(t.find("height_ft = 200"), 15, "height_ft = 20000");
+  auto msg = error_of(t);
+  EXPECT_NE(msg.find("initial.height_ft"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("out of range [-500, 10000]"), std::string::npos) << msg;
+}
+
+TEST(ScenarioLoader, CouplingNotYetAvailableIsSaidPlainly) {
+  auto msg = error_of(std::string(k_base) + "[coupling]\nmode = \"full\"\n");
+  EXPECT_NE(msg.find("coupling.mode"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not built yet"), std::string::npos) << msg;
+}
+
+TEST(ScenarioLoader, CfdSectionsAreLeftToTheSolver) {
+  EXPECT_NO_THROW(load_scenario(write_case("cfd.toml", std::string(k_base) + "[cfd.grid]\ncore_spacing_ft = 4\n")));
+}
+
+TEST(ScenarioLoader, TrajectoryTimesMustIncreaseAndStartAtZero) {
+  std::string t = k_base;
+  t.replace(t.find("\"position_hold\""), 15, "\"trajectory\"");
+  auto msg = error_of(t + "[[trajectory.points]]\nt_s = 0\nheight_ft = 200\n[[trajectory.points]]\nt_s = 0\nheight_ft = 200\n");
+  EXPECT_NE(msg.find("trajectory.points[1].t_s"), std::string::npos) << msg;
+  msg = error_of(t + "[[trajectory.points]]\nt_s = 1\nheight_ft = 200\n[[trajectory.points]]\nt_s = 2\nheight_ft = 200\n");
+  EXPECT_NE(msg.find("t_s = 0"), std::string::npos) << msg;
+}
+
+TEST(ScenarioLoader, SteadyWindAtTrimIsRefusedWithTheAlternative) {
+  std::string t = k_base;
+  t.replace(t.find("altitude_ft = 0"), 15, "altitude_ft = 0\nwind_speed_kt = 25");
+  auto msg = error_of(t);
+  EXPECT_NE(msg.find("environment.wind_speed_kt"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("wind_step"), std::string::npos) << msg;
+}
+
+TEST(Trajectory, ConstantAccelerationIsReproducedExactly) {
+  // Two points with the velocities of a constant acceleration: the cubic
+  // Hermite is the quadratic itself.
+  const double a = 0.2;
+  Waypoint p0, p1;
+  p1.t_s = 30;
+  p1.position_ned_m = {0.5 * a * 900, 0, 0};
+  p1.velocity_ned_mps = {a * 30, 0, 0};
+  Trajectory tr({p0, p1}, 0.0);
+  for (double t : {0.5, 7.0, 15.0, 29.9}) {
+    auto r = tr.at(t);
+    EXPECT_NEAR(r.position_ned_m[0], 0.5 * a * t * t, 1e-9);
+    EXPECT_NEAR(r.velocity_ned_mps[0], a * t, 1e-9);
+    EXPECT_NEAR(r.acceleration_ned_mps2[0], a, 1e-9);
+  }
+  // After the last point it continues at the last velocity.
+  EXPECT_NEAR(tr.at(40).position_ned_m[0], 90 + 6 * 10, 1e-9);
+  EXPECT_NEAR(tr.at(40).acceleration_ned_mps2[0], 0, 1e-12);
+}
+
+TEST(Trajectory, PositionAndVelocityAreContinuousAtWaypoints) {
+  Waypoint a, b, c;
+  b.t_s = 10;
+  b.position_ned_m = {50, 10, -5};
+  b.velocity_ned_mps = {4, 1, -0.5};
+  c.t_s = 25;
+  c.position_ned_m = {80, 20, -20};
+  Trajectory tr({a, b, c}, 0.0);
+  auto lo = tr.at(10 - 1e-7);
+  auto hi = tr.at(10 + 1e-7);
+  EXPECT_LT((lo.position_ned_m - hi.position_ned_m).norm(), 1e-5);
+  EXPECT_LT((lo.velocity_ned_mps - hi.velocity_ned_mps).norm(), 1e-5);
+  EXPECT_LT((tr.at(10).position_ned_m - b.position_ned_m).norm(), 1e-12);
+  // The velocity is the derivative of the position.
+  auto m = tr.at(17.0);
+  Eigen::Vector3d fd = (tr.at(17.0 + 1e-5).position_ned_m - tr.at(17.0 - 1e-5).position_ned_m) / 2e-5;
+  EXPECT_LT((fd - m.velocity_ned_mps).norm(), 1e-6);
+}
