@@ -173,7 +173,7 @@ def main():
       f"{fmt(hover['controls_pct']['pedal'])} % | | |")
     w(f"| blade root collective pitch | {fmt(hover['blade_pitch_deg']['collective_root'], 2)} deg | | |")
     w(f"| pitch / roll attitude | {fmt(hover['attitude_deg']['pitch'], 2)} / {fmt(hover['attitude_deg']['roll'], 2)} deg "
-      f"| nose up, left side low | {verdict(hover['attitude_deg']['pitch'] > 0 and hover['attitude_deg']['roll'] < 0)} |")
+      f"| nose up (public trend); left side low (holds the tail-rotor side force) | {verdict(hover['attitude_deg']['pitch'] > 0 and hover['attitude_deg']['roll'] < 0)} |")
     w(f"| flapping a0 / a1s / b1s | {fmt(hover['flapping_deg']['a0'], 2)} / {fmt(hover['flapping_deg']['a1s'], 2)} / "
       f"{fmt(hover['flapping_deg']['b1s'], 2)} deg | | |")
     fz = hover["airframe_force_body_N"]
