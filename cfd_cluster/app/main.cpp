@@ -59,8 +59,10 @@ int main(int argc, char** argv) {
     if (rank == 0) std::fprintf(stderr, "pilcfd-cfd-solver: refused: %s\n", e.what());
     rc = 2;
   } catch (const std::exception& e) {
-    if (rank == 0) std::fprintf(stderr, "pilcfd-cfd-solver: error: %s\n", e.what());
-    rc = 1;
+    // Run-time errors can be local to one rank: report and abort the job so
+    // no rank waits forever in a collective.
+    std::fprintf(stderr, "pilcfd-cfd-solver: rank %d: error: %s\n", rank, e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
   }
   MPI_Finalize();
   return rc;

@@ -123,6 +123,7 @@ nlohmann::json SolverRun::run() {
   std::vector<std::vector<double>> probe_v(m_probe_depths_over_r.size());
   double cfl_seen = 0.0;
   long long cycles = 0, substeps_total = 0;
+  double worst_residual = 0.0;
   const auto& n = m_cfg.disk.normal;
   const double ln = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   m_timer->reset();
@@ -151,7 +152,11 @@ nlohmann::json SolverRun::run() {
     }
     const double t_before = S.time_s();
     const long long step_before = S.step_count();
-    for (int k = 0; k < nsub; ++k) cycles += S.step(dt / nsub).poisson_cycles;
+    for (int k = 0; k < nsub; ++k) {
+      const StepReport r = S.step(dt / nsub);
+      cycles += r.poisson_cycles;
+      worst_residual = std::max(worst_residual, r.poisson_residual);
+    }
     substeps_total += nsub;
     S.set_time(t_before + dt, step_before + 1);
     {
@@ -220,6 +225,7 @@ nlohmann::json SolverRun::run() {
   j["poisson_cycles_per_step"] = steps > 0 ? static_cast<double>(cycles) / static_cast<double>(steps) : 0.0;
   j["substeps_per_step"] = steps > 0 ? static_cast<double>(substeps_total) / static_cast<double>(steps) : 0.0;
   j["cfl_max_seen"] = cfl_seen;
+  j["poisson_worst_rel_residual"] = worst_residual;
   j["max_divergence_per_s"] = S.max_divergence_per_s();
   if (m_cfg.source_kind == SourceKind::disk) {
     const double vh = momentum_vh_mps(m_cfg);

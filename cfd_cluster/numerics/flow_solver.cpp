@@ -30,7 +30,7 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
     const bool per = m_bc.kind[static_cast<std::size_t>(d)][0] == BoundaryKind::periodic;
     if (per != (m_bc.kind[static_cast<std::size_t>(d)][1] == BoundaryKind::periodic))
       throw std::invalid_argument("FlowSolver: periodic must be set on both sides of an axis");
-    if (per == comm.physical_boundary(d, 0) && (comm.physical_boundary(d, 0) || comm.physical_boundary(d, 1)))
+    if (per && (comm.physical_boundary(d, 0) || comm.physical_boundary(d, 1)))
       throw std::invalid_argument("FlowSolver: periodic axes must match the communicator's");
   }
   for (int c = 0; c < 3; ++c) {
@@ -98,8 +98,11 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
         }
   }
 
-  // Near-solid flag (cells within 4 of a solid, separable dilation), and the
-  // mirrored first solid layer.
+  // Near-solid flag (cells within 3 of a solid, separable dilation; the
+  // mask's ghost width, so an owned cell's flag sees everything the owner
+  // of the neighbouring block sees), exchanged so ghost cells carry their
+  // owner's flag; and the mirrored first solid layer (destinations in this
+  // rank's update range only; the halo brings the rest).
   m_near_solid.assign(m_u[0].size(), 0);
   if (m_has_solid) {
     std::vector<unsigned char> a(m_mask.data.size()), b(m_mask.data.size());
@@ -113,7 +116,7 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
             const int pos[3] = {i, j, k};
             const std::size_t q = static_cast<std::size_t>(i + st[1] * j + st[2] * k);
             unsigned char v = 0;
-            for (int o = -4; o <= 4; ++o) {
+            for (int o = -3; o <= 3; ++o) {
               const int pp = pos[d] + o;
               if (pp < 0 || pp >= ext[d]) continue;
               v |= a[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(q) + o * st[d])];
@@ -122,11 +125,16 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
           }
       std::swap(a, b);
     }
-    m_near_solid = a;
+    MaskField flag(nx, ny, nz, g);
+    flag.data = a;
+    for (int d = 0; d < 3; ++d) m_comm.exchange_mask(flag, d);
+    m_near_solid = flag.data;
     for (int c = 0; c < 3; ++c) {
-      for (int k = -g + 1; k < nz + g; ++k)
-        for (int j = -g + 1; j < ny + g; ++j)
-          for (int i = -g + 1; i < nx + g; ++i) {
+      int hi[3] = {nx - 1, ny - 1, nz - 1};
+      hi[c] = m_block.axis[static_cast<std::size_t>(c)].n;
+      for (int k = 0; k <= hi[2]; ++k)
+        for (int j = 0; j <= hi[1]; ++j)
+          for (int i = 0; i <= hi[0]; ++i) {
             int m[3] = {i, j, k};
             m[c] -= 1;
             const unsigned char hi_kind = m_mask(i, j, k), lo_kind = m_mask(m[0], m[1], m[2]);
@@ -242,6 +250,12 @@ void FlowSolver::fill_velocity_ghosts() {
     double* U = m_u[static_cast<std::size_t>(c)].data();
     for (const Mirror& m : m_mirror[static_cast<std::size_t>(c)]) U[m.dst] = m.sign * U[m.src];
   }
+  // Ghost copies of mirrored values come from their owner.
+  if (m_has_solid)
+    for (int d = 0; d < 3; ++d) {
+      m_comm.exchange(fs, d);
+      apply_boundary(d);
+    }
 }
 
 // Flux of component C through the low-side interface, along D, of every

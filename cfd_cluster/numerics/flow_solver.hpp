@@ -11,7 +11,7 @@
 // (weights in index space; on the stretched grid, ratio <= 1.1, the order
 // degrades gracefully), advecting velocity a = mean of the two neighbouring
 // face values. Its dissipation is the only sub-grid model (implicit LES).
-// Within 4 cells of a solid cell the reconstruction falls back to first-order
+// Within 3 cells of a solid cell the reconstruction falls back to first-order
 // upwind. Viscous term: 2nd-order central on the stretched grid.
 // Time: SSP Runge-Kutta (3 stages: Shu-Osher; 2 stages: Heun), each stage
 // followed by a pressure projection (Chorin), so every stage is discretely

@@ -32,7 +32,7 @@ MpiComm::MpiComm(MPI_Comm world, const std::array<int, 3>& gn, const std::array<
     const auto r = split_range(gn[du], d2[d], coords[d]);
     m_offset[du] = r[0];
     m_local[du] = r[1];
-    if (r[1] < 3) throw std::invalid_argument("MpiComm: fewer than 3 cells per rank along an axis; use fewer ranks");
+    if (r[1] < 4) throw std::invalid_argument("MpiComm: fewer than 4 cells per rank along an axis; use fewer ranks");
     MPI_Cart_shift(m_cart, d, 1, &m_nb[du][0], &m_nb[du][1]);
   }
 }
@@ -46,33 +46,36 @@ bool MpiComm::physical_boundary(int axis, int side) const {
 }
 
 template <class T>
-void MpiComm::exchange_raw(T* const* data, std::size_t count, int sx, int sy, int sz, int axis, int g,
+void MpiComm::exchange_raw(T* const* data, std::size_t count, int sx, int sy, int sz, int axis, int g, int n,
                            MPI_Datatype type) {
   const auto au = static_cast<std::size_t>(axis);
   const int lo_nb = m_nb[au][0], hi_nb = m_nb[au][1];
   if (lo_nb == MPI_PROC_NULL && hi_nb == MPI_PROC_NULL) return;
   const double t0 = MPI_Wtime();
   const int ext[3] = {sx, sy, sz};
-  const int n = m_local[au];
   const std::size_t st[3] = {1, static_cast<std::size_t>(sx), static_cast<std::size_t>(sx) * static_cast<std::size_t>(sy)};
-  // Slab of g layers along axis, whole extent of the others.
-  std::size_t slab = static_cast<std::size_t>(g) * count;
+  // Going down: my owned layers [0, g] (g + 1 of them: the arrays also hold
+  // the face n + g) fill the low neighbour's [n, n + g]. Going up: my layers
+  // [n - g, n) fill the high neighbour's [-g, 0).
+  std::size_t plane = count;
   for (int d = 0; d < 3; ++d)
-    if (d != axis) slab *= static_cast<std::size_t>(ext[d]);
+    if (d != axis) plane *= static_cast<std::size_t>(ext[d]);
+  const std::size_t down = plane * static_cast<std::size_t>(g + 1), up = plane * static_cast<std::size_t>(g);
   std::vector<T>* send;
   std::vector<T>* recv;
   if constexpr (std::is_same_v<T, double>) { send = m_send; recv = m_recv; }
   else { send = m_bsend; recv = m_brecv; }
-  for (int s = 0; s < 2; ++s) { send[s].resize(slab); recv[s].resize(slab); }
-  // side 0 sends owned layers [0, g) to the low neighbour, which stores them
-  // in its ghosts [n, n + g); side 1 sends [n - g, n) to the high one.
-  auto walk = [&](int first_layer, auto&& fn) {
+  send[0].resize(down);
+  recv[1].resize(down);
+  send[1].resize(up);
+  recv[0].resize(up);
+  auto walk = [&](int first_layer, int layers, auto&& fn) {
     std::size_t m = 0;
     const int d1 = axis == 0 ? 1 : 0, d2 = axis == 2 ? 1 : 2;
     for (std::size_t f = 0; f < count; ++f)
       for (int b = 0; b < ext[d2]; ++b)
         for (int a = 0; a < ext[d1]; ++a)
-          for (int l = 0; l < g; ++l) {
+          for (int l = 0; l < layers; ++l) {
             const std::size_t idx = static_cast<std::size_t>(first_layer + l + g) * st[axis] +
                                     static_cast<std::size_t>(a) * st[d1] + static_cast<std::size_t>(b) * st[d2];
             fn(data[f][idx], m++);
@@ -83,19 +86,19 @@ void MpiComm::exchange_raw(T* const* data, std::size_t count, int sx, int sy, in
   // Distinct tags for the two directions: with one rank (or two) along a
   // periodic axis both neighbours are the same process.
   const int tag_down = 100 + 2 * axis, tag_up = 101 + 2 * axis;
-  if (lo_nb != MPI_PROC_NULL) MPI_Irecv(recv[0].data(), static_cast<int>(slab), type, lo_nb, tag_up, m_cart, &req[nreq++]);
-  if (hi_nb != MPI_PROC_NULL) MPI_Irecv(recv[1].data(), static_cast<int>(slab), type, hi_nb, tag_down, m_cart, &req[nreq++]);
+  if (lo_nb != MPI_PROC_NULL) MPI_Irecv(recv[0].data(), static_cast<int>(up), type, lo_nb, tag_up, m_cart, &req[nreq++]);
+  if (hi_nb != MPI_PROC_NULL) MPI_Irecv(recv[1].data(), static_cast<int>(down), type, hi_nb, tag_down, m_cart, &req[nreq++]);
   if (lo_nb != MPI_PROC_NULL) {
-    walk(0, [&](T& v, std::size_t m) { send[0][m] = v; });
-    MPI_Isend(send[0].data(), static_cast<int>(slab), type, lo_nb, tag_down, m_cart, &req[nreq++]);
+    walk(0, g + 1, [&](T& v, std::size_t m) { send[0][m] = v; });
+    MPI_Isend(send[0].data(), static_cast<int>(down), type, lo_nb, tag_down, m_cart, &req[nreq++]);
   }
   if (hi_nb != MPI_PROC_NULL) {
-    walk(n - g, [&](T& v, std::size_t m) { send[1][m] = v; });
-    MPI_Isend(send[1].data(), static_cast<int>(slab), type, hi_nb, tag_up, m_cart, &req[nreq++]);
+    walk(n - g, g, [&](T& v, std::size_t m) { send[1][m] = v; });
+    MPI_Isend(send[1].data(), static_cast<int>(up), type, hi_nb, tag_up, m_cart, &req[nreq++]);
   }
   MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
-  if (lo_nb != MPI_PROC_NULL) walk(-g, [&](T& v, std::size_t m) { v = recv[0][m]; });
-  if (hi_nb != MPI_PROC_NULL) walk(n, [&](T& v, std::size_t m) { v = recv[1][m]; });
+  if (lo_nb != MPI_PROC_NULL) walk(-g, g, [&](T& v, std::size_t m) { v = recv[0][m]; });
+  if (hi_nb != MPI_PROC_NULL) walk(n, g + 1, [&](T& v, std::size_t m) { v = recv[1][m]; });
   m_halo_s += MPI_Wtime() - t0;
 }
 
@@ -104,12 +107,13 @@ void MpiComm::exchange(std::span<Field3* const> fields, int axis) {
   std::vector<double*> ptr;
   for (Field3* f : fields) ptr.push_back(f->data());
   const Field3& f0 = *fields[0];
-  exchange_raw<double>(ptr.data(), ptr.size(), f0.extent(0), f0.extent(1), f0.extent(2), axis, f0.ghost(), MPI_DOUBLE);
+  exchange_raw<double>(ptr.data(), ptr.size(), f0.extent(0), f0.extent(1), f0.extent(2), axis, f0.ghost(), f0.n(axis),
+                       MPI_DOUBLE);
 }
 
 void MpiComm::exchange_mask(MaskField& m, int axis) {
   unsigned char* p = m.data.data();
-  exchange_raw<unsigned char>(&p, 1, m.sx, m.sy, m.sz, axis, m.g, MPI_UNSIGNED_CHAR);
+  exchange_raw<unsigned char>(&p, 1, m.sx, m.sy, m.sz, axis, m.g, m.n[axis], MPI_UNSIGNED_CHAR);
 }
 
 double MpiComm::sum(double v) {

@@ -40,7 +40,7 @@ class MpiComm final : public BlockComm {
   double halo_seconds() const { return m_halo_s; }
 
  private:
-  template <class T> void exchange_raw(T* const* data, std::size_t count, int sx, int sy, int sz, int axis, int g,
+  template <class T> void exchange_raw(T* const* data, std::size_t count, int sx, int sy, int sz, int axis, int g, int n,
                                        MPI_Datatype type);
   MPI_Comm m_cart = MPI_COMM_NULL;
   int m_rank = 0, m_size = 1;

@@ -37,13 +37,17 @@ CellLocator::CellLocator(const Block& block) : m_block(block), m_tree(std::make_
     m_core_hi[du] = f[static_cast<std::size_t>(best_start + best_len)];
     m_h[du] = (m_core_hi[du] - m_core_lo[du]) / best_len;
     const auto& a = block.axis[du];
-    m_lo[du] = a.centre(-1);
-    m_hi[du] = a.centre(a.n);
+    // Cells -2 .. n are in the tree so that every point whose nearest centre
+    // is a cell this rank deposits from (-1 .. n) is found exactly as the
+    // neighbour finds it (a rank's answer never depends on where its block
+    // ends).
+    m_lo[du] = a.centre(-2);
+    m_hi[du] = a.centre(a.n + 1);
   }
   auto& c = m_tree->cloud;
-  for (int k = -1; k <= block.nz(); ++k)
-    for (int j = -1; j <= block.ny(); ++j)
-      for (int i = -1; i <= block.nx(); ++i) {
+  for (int k = -2; k <= block.nz() + 1; ++k)
+    for (int j = -2; j <= block.ny() + 1; ++j)
+      for (int i = -2; i <= block.nx() + 1; ++i) {
         c.pts.push_back({block.axis[0].centre(i), block.axis[1].centre(j), block.axis[2].centre(k)});
         c.ids.push_back({i, j, k});
       }

@@ -1,7 +1,7 @@
 #pragma once
 // Finds, for a point, the grid cell whose centre is nearest (coupling.md's
 // search): an O(1) index computation inside the uniform core, a nanoflann
-// k-d tree over this rank's cell centres (owned plus one halo layer, built
+// k-d tree over this rank's cell centres (owned plus two halo layers, built
 // once: the grid is fixed) elsewhere.
 
 #include <array>
@@ -20,9 +20,9 @@ class CellLocator {
   CellLocator(const CellLocator&) = delete;
   CellLocator& operator=(const CellLocator&) = delete;
 
-  // Local cell index (-1 .. n along each axis) of the nearest centre, or
+  // Local cell index (-2 .. n + 1 along each axis) of the nearest centre, or
   // nothing if the point is outside this rank's search region (the box of
-  // the halo-cell centres).
+  // the centres of two halo layers).
   std::optional<std::array<int, 3>> locate(const std::array<double, 3>& x_m) const;
   // Same, forcing the k-d tree (for tests and the benchmark of both paths).
   std::optional<std::array<int, 3>> locate_tree(const std::array<double, 3>& x_m) const;

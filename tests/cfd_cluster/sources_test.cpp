@@ -90,7 +90,7 @@ TEST(Locator, CorePathAndTreeAgreeWithBruteForce) {
     std::array<int, 3> brute{};
     for (int d = 0; d < 3; ++d) {
       double best = 1e300;
-      for (int i = -1; i <= b.axis[static_cast<std::size_t>(d)].n; ++i) {
+      for (int i = -2; i <= b.axis[static_cast<std::size_t>(d)].n + 1; ++i) {
         const double dist = std::fabs(b.axis[static_cast<std::size_t>(d)].centre(i) - p[static_cast<std::size_t>(d)]);
         if (dist < best) { best = dist; brute[static_cast<std::size_t>(d)] = i; }
       }

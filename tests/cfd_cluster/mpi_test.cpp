@@ -1,0 +1,178 @@
+// Functional CFD tests on 2 MPI ranks (run through mpiexec -n 2):
+// 1-rank and 2-rank runs agree to round-off, restart reproduces an
+// uninterrupted run bit for bit, the geometric multigrid agrees with hypre
+// PFMG on the same operator.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "app/case_config.hpp"
+#include "app/solver_run.hpp"
+#include "geometry/primitives.hpp"
+#include "io/checkpoint.hpp"
+#include "parallel/hypre_poisson.hpp"
+#include "parallel/mpi_comm.hpp"
+#include "sources/sampler.hpp"
+
+using namespace pilcfd::cfd;
+
+namespace {
+
+const std::filesystem::path kCase = PILCFD_TEST_CASES "/mpi_wind_disk.toml";
+
+int world_rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+// Velocity at every global cell centre and at points between them.
+std::vector<std::array<double, 3>> probe_points(const CaseConfig& c) {
+  std::vector<std::array<double, 3>> p;
+  auto centre = [](const std::vector<double>& f, std::size_t i) { return 0.5 * (f[i] + f[i + 1]); };
+  for (std::size_t k = 0; k + 1 < c.faces[2].size(); ++k)
+    for (std::size_t j = 0; j + 1 < c.faces[1].size(); ++j)
+      for (std::size_t i = 0; i + 1 < c.faces[0].size(); ++i)
+        p.push_back({centre(c.faces[0], i), centre(c.faces[1], j), centre(c.faces[2], k)});
+  return p;
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("pilcfd_cfd_mpi_" + name);
+  if (world_rank() == 0) {
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  return d;
+}
+
+}  // namespace
+
+TEST(CfdMpi, OneAndTwoRanksAgreeToRoundOff) {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  ASSERT_EQ(size, 2) << "run with mpiexec -n 2";
+  const CaseConfig cfg = load_case(kCase);
+  const auto pts = probe_points(cfg);
+  RunOptions opt;
+  opt.write_outputs = false;
+  std::vector<std::array<double, 3>> two;
+  {
+    SolverRun run(cfg, MPI_COMM_WORLD, opt);
+    EXPECT_EQ(run.comm().size(), 2);
+    run.run();
+    two = sample_velocity(run.solver(), pts);
+    EXPECT_LT(run.solver().max_divergence_per_s(), 1e-9);
+  }
+  MPI_Comm self;
+  MPI_Comm_split(MPI_COMM_WORLD, world_rank(), 0, &self);
+  if (world_rank() == 0) {
+    SolverRun run(cfg, self, opt);
+    run.run();
+    const auto one = sample_velocity(run.solver(), pts);
+    double diff = 0.0, scale = 0.0;
+    for (std::size_t p = 0; p < pts.size(); ++p)
+      for (std::size_t c = 0; c < 3; ++c) {
+        diff = std::max(diff, std::fabs(one[p][c] - two[p][c]));
+        scale = std::max(scale, std::fabs(one[p][c]));
+      }
+    std::printf("1 vs 2 ranks: max |du| %.3e m/s of max |u| %.3f m/s (relative %.2e)\n", diff, scale, diff / scale);
+    EXPECT_GT(scale, 5.0);
+    EXPECT_LT(diff / scale, 1e-10);
+  }
+  MPI_Comm_free(&self);
+}
+
+TEST(CfdMpi, RestartReproducesUninterruptedRunBitForBit) {
+  CaseConfig cfg = load_case(kCase);
+  cfg.flow.poisson_rel_tol = 1e-4;  // production-like tolerance; identity must still be exact
+  const auto dir = temp_dir("restart");
+  RunOptions opt;
+  opt.steps = 6;
+  opt.out_dir = dir / "straight";
+  std::array<std::vector<double>, 4> straight;
+  {
+    SolverRun run(cfg, MPI_COMM_WORLD, opt);
+    run.run();
+    for (int c = 0; c < 3; ++c) straight[static_cast<std::size_t>(c)] = run.solver().velocity(c).raw();
+    straight[3] = run.solver().pressure().raw();
+  }
+  cfg.output.checkpoint_every_steps = 3;
+  opt.steps = 3;
+  opt.out_dir = dir / "first";
+  {
+    SolverRun run(cfg, MPI_COMM_WORLD, opt);
+    run.run();
+  }
+  cfg.output.checkpoint_every_steps = 0;
+  cfg.output.restart_from = dir / "first" / "checkpoint";
+  opt.out_dir = dir / "second";
+  SolverRun run(cfg, MPI_COMM_WORLD, opt);
+  EXPECT_EQ(run.solver().step_count(), 3);
+  run.run();
+  EXPECT_EQ(run.solver().step_count(), 6);
+  for (int c = 0; c < 3; ++c) {
+    const auto& a = run.solver().velocity(c).raw();
+    ASSERT_EQ(a.size(), straight[static_cast<std::size_t>(c)].size());
+    EXPECT_EQ(std::memcmp(a.data(), straight[static_cast<std::size_t>(c)].data(), a.size() * sizeof(double)), 0) << "component " << c;
+  }
+  EXPECT_EQ(std::memcmp(run.solver().pressure().raw().data(), straight[3].data(), straight[3].size() * sizeof(double)), 0);
+  // A checkpoint from a different rank count is refused.
+  MPI_Comm self;
+  MPI_Comm_split(MPI_COMM_WORLD, world_rank(), 0, &self);
+  if (world_rank() == 0) {
+    EXPECT_THROW(SolverRun(cfg, self, RunOptions{}), std::runtime_error);
+  }
+  MPI_Comm_free(&self);
+}
+
+TEST(CfdMpi, MultigridAgreesWithHyprePfmg) {
+  const int n = 32;
+  std::array<std::vector<double>, 3> faces;
+  for (int d = 0; d < 3; ++d)
+    for (int i = 0; i <= n; ++i) {
+      const double s = static_cast<double>(i) / n;
+      faces[static_cast<std::size_t>(d)].push_back(s + 0.15 * (d + 1) * s * (1 - s));
+    }
+  MpiComm comm(MPI_COMM_WORLD, {n, n, n}, {false, false, false});
+  Block b = make_block(faces, comm.offset(), comm.local_n(), 1);
+  Box box;
+  box.centre_m = {0.5, 0.4, 0.3};
+  box.size_m = {0.3, 0.2, 0.4};
+  MaskField mask = build_mask(b, {box});
+  for (int d = 0; d < 3; ++d) comm.exchange_mask(mask, d);
+  std::array<std::array<PressureBc, 2>, 3> bc{};
+  bc[0] = {PressureBc::dirichlet, PressureBc::neumann};
+  bc[1] = {PressureBc::neumann, PressureBc::neumann};
+  bc[2] = {PressureBc::neumann, PressureBc::dirichlet};
+  MultigridPoisson mg(b, mask, bc, comm);
+  HyprePfmgPoisson hy(comm.cart(), b, mg, {false, false, false});
+  Field3 rhs(b.nx(), b.ny(), b.nz(), 1), p1(b.nx(), b.ny(), b.nz(), 1), p2(b.nx(), b.ny(), b.nz(), 1);
+  for (int k = 0; k < b.nz(); ++k)
+    for (int j = 0; j < b.ny(); ++j)
+      for (int i = 0; i < b.nx(); ++i) {
+        const double x = b.axis[0].centre(i), y = b.axis[1].centre(j), z = b.axis[2].centre(k);
+        rhs(i, j, k) = mask(i, j, k) == kFluid ? std::sin(4 * x) * std::cos(3 * y) + z : 0.0;
+      }
+  const auto r1 = mg.solve(p1, rhs, 1e-11, 100);
+  const auto r2 = hy.solve(p2, rhs, 1e-11, 200);
+  double diff = 0.0, scale = 0.0;
+  for (int k = 0; k < b.nz(); ++k)
+    for (int j = 0; j < b.ny(); ++j)
+      for (int i = 0; i < b.nx(); ++i)
+        if (mask(i, j, k) == kFluid) {
+          diff = std::max(diff, std::fabs(p1(i, j, k) - p2(i, j, k)));
+          scale = std::max(scale, std::fabs(p1(i, j, k)));
+        }
+  diff = comm.max(diff);
+  scale = comm.max(scale);
+  if (comm.rank() == 0)
+    std::printf("multigrid %d cycles, PFMG %d iterations, max |dp| / max |p| = %.2e\n", r1.cycles, r2.cycles, diff / scale);
+  EXPECT_LE(r1.rel_residual, 1e-11);
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LT(diff / scale, 1e-8);
+}
