@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds the release configuration and runs the main
-# job: the most complete end-to-end case the product has. Today that is the
-# DDS topology check: two processes exchange every topic over the embedded
-# loopback configuration and the round-trip latencies are printed, against the
-# raw Cyclone C API for a small and an 11,000-point sample.
+# job: the most complete end-to-end case the product has. Today:
+#   1. the uncoupled autopilot scenarios (hover with a gust, acceleration to
+#      10 kt, approach to a deck) flown by pilcfd-sim, with the summary printed
+#      and the plots written to runs/main/;
+#   2. the DDS topology check: two processes exchange every topic over the
+#      embedded loopback configuration, round-trip latencies printed against
+#      the raw Cyclone C API.
+# The coupled scenario (CFD inflow) replaces step 1 when the coupling lands.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
@@ -11,5 +15,9 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 cmake --preset release
 cmake --build --preset release -j "$(nproc)"
 echo
-echo "== pilcfd main job: every topic between two processes over DDS (loopback) =="
+echo "== pilcfd main job (1/2): uncoupled autopilot scenarios -> runs/main/ =="
+./build/release/sim_server/app/pilcfd-sim run scenarios/hover_hold.toml scenarios/accel_10kt.toml \
+  scenarios/approach.toml --out runs/main --plots
+echo
+echo "== pilcfd main job (2/2): every topic between two processes over DDS (loopback) =="
 ./build/release/net/bench/pilcfd-net-bench

@@ -48,8 +48,8 @@ Nanoseconds Deadline::remaining() const {
   return r > Nanoseconds{0} ? r : Nanoseconds{0};
 }
 
-PeriodicLoop::PeriodicLoop(Clock& clock, Nanoseconds period)
-    : m_clock(clock), m_period(period), m_next(clock.now()) {
+PeriodicLoop::PeriodicLoop(Clock& clock, Nanoseconds period, std::int64_t max_catch_up)
+    : m_clock(clock), m_period(period), m_next(clock.now()), m_max_catch_up(max_catch_up) {
   if (period <= Nanoseconds{0}) {
     throw std::invalid_argument("PeriodicLoop: period must be positive");
   }
@@ -66,7 +66,9 @@ std::int64_t PeriodicLoop::wait_next() {
     if (m_last_lateness >= m_period) {
       missed = m_last_lateness / m_period;
       m_misses += 1;
-      m_next = now;  // resynchronise: no burst of catch-up ticks
+      if (missed > m_max_catch_up) {
+        m_next = now;  // too far behind: resynchronise, no burst of catch-up ticks
+      }
     }
   }
   m_next += m_period;

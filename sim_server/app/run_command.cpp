@@ -153,8 +153,11 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
 
   std::unique_ptr<net::PeriodicLoop> loop;
   if (pace.kind != Pace::lockstep) {
+    // Catch up after short overruns (up to 0.5 s of sim time) so that sim time
+    // keeps up with the wall clock; resynchronise after a longer stall.
     loop = std::make_unique<net::PeriodicLoop>(
-        wall, std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(run.dt_s() / pace.factor)));
+        wall, std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(run.dt_s() / pace.factor)),
+        50);
   }
   std::cerr << "pilcfd-sim: " << sc.name << ": trimmed (" << run.trim().iterations << " iterations, residual "
             << run.trim().residual << "), flying " << sc.duration_s() << " s, pace " << pace.text << ", DDS "

@@ -155,6 +155,27 @@ TEST(Clock, PeriodicLoopCountsMissesAndResynchronises) {
   EXPECT_EQ(c.now(), 45ms);
 }
 
+TEST(Clock, PeriodicLoopCatchesUpShortOverrunsWithoutLosingTime) {
+  net::SteppedClock c;
+  net::PeriodicLoop loop(c, 10ms, 5);
+  loop.wait_next();   // tick 0 at 0
+  c.advance(35ms);    // one step overran by 3.5 periods
+  EXPECT_EQ(loop.wait_next(), 2);  // tick 1, due at 10, runs at 35: a miss
+  EXPECT_EQ(loop.wait_next(), 1);  // tick 2 due at 20: run at once, past its deadline too
+  EXPECT_EQ(c.now(), 35ms);
+  EXPECT_EQ(loop.wait_next(), 0);  // tick 3 due at 30: at once, within its period
+  EXPECT_EQ(c.now(), 35ms);
+  loop.wait_next();                // tick 4 due at 40: back on the schedule
+  EXPECT_EQ(c.now(), 40ms);
+  EXPECT_EQ(loop.deadline_misses(), 2);  // every tick that ran after its deadline
+  // Ticks over time: exactly one per period, none lost.
+  EXPECT_EQ(loop.ticks(), 5);
+  c.advance(200ms);  // 20 periods behind: more than 5, so resynchronise
+  loop.wait_next();
+  loop.wait_next();
+  EXPECT_EQ(c.now(), 250ms);
+}
+
 TEST(Histogram, PercentilesWithinBucketResolution) {
   net::StepHistogram h;
   std::mt19937 rng(7);

@@ -60,11 +60,14 @@ class Deadline {
 
 // Fixed-rate loop: tick k is due at start + k * period. wait_next() sleeps
 // until the next tick is due. A tick that starts after its deadline (the due
-// time of the tick after it) is a deadline miss: the loop then resynchronises
-// to the clock instead of bursting to catch up.
+// time of the tick after it) is a deadline miss. Then, if the loop is at most
+// `max_catch_up` periods behind, the following ticks run back to back until
+// it is on schedule again (a real-time simulation must not lose time: the
+// pilot never flies in slow motion); further behind, it resynchronises to
+// the clock instead of bursting (max_catch_up = 0: always resynchronise).
 class PeriodicLoop {
  public:
-  PeriodicLoop(Clock& clock, Nanoseconds period);
+  PeriodicLoop(Clock& clock, Nanoseconds period, std::int64_t max_catch_up = 0);
   // Waits for the next tick; returns the number of whole periods missed (0 on time).
   std::int64_t wait_next();
   std::int64_t ticks() const { return m_ticks; }
@@ -77,6 +80,7 @@ class PeriodicLoop {
   Clock& m_clock;
   Nanoseconds m_period;
   Nanoseconds m_next;
+  std::int64_t m_max_catch_up;
   std::int64_t m_ticks = 0;
   std::int64_t m_misses = 0;
   Nanoseconds m_last_lateness{0};
