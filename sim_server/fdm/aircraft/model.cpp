@@ -162,22 +162,36 @@ StateVector Model::derivative(const StateVector& x, const ModelInputs& in, Diagn
   din.tail_rotor_torque_Nm = tail.torque_Nm;
   const DriveTrain::Outputs drive = m_drive.evaluate(din);
 
-  // 3b blade dynamics and hub loads
+  // 3b blade dynamics and hub loads, then 9 rigid body. The blades feel the
+  // body's acceleration, which depends on the hub loads: one predictor pass
+  // without it, then the blades again with the predicted hub acceleration
+  // (the coupling is weak: blade mass about 6 % of the aircraft). A frozen
+  // body does not accelerate, so it takes the first pass only.
   rin.omega_dot_radps2 = drive.omega_dot_radps2;
-  const MainRotor::Dynamics dyn = m_rotor.dynamics(rin, aero);
-
-  // 9 rigid body
   const double drive_only_inertia = m_cfg.drive_train.inertia_kgm2 - m_rotor.polar_inertia_kgm2();
   const Vec3 shaft_up_body = -c_bs.col(2);
   RigidBody::Inputs bin;
   bin.velocity_body_mps = vel;
   bin.attitude_nb = quat;
   bin.omega_body_radps = w;
-  bin.force_body_N = dyn.force_body_N + tail.force_body_N + fus.force_body_N + emp.force_body_N;
-  bin.moment_body_Nm = dyn.moment_body_Nm + tail.moment_body_Nm + fus.moment_body_Nm + emp.moment_body_Nm -
-                       drive_only_inertia * drive.omega_dot_radps2 * shaft_up_body;
   bin.gravity_mps2 = units::g0_mps2;
-  const RigidBody::Outputs body = m_body.evaluate(bin);
+  const Vec3 other_force = tail.force_body_N + fus.force_body_N + emp.force_body_N;
+  const Vec3 other_moment = tail.moment_body_Nm + fus.moment_body_Nm + emp.moment_body_Nm -
+                            drive_only_inertia * drive.omega_dot_radps2 * shaft_up_body;
+  MainRotor::Dynamics dyn = m_rotor.dynamics(rin, aero);
+  bin.force_body_N = dyn.force_body_N + other_force;
+  bin.moment_body_Nm = dyn.moment_body_Nm + other_moment;
+  RigidBody::Outputs body = m_body.evaluate(bin);
+  if (!in.freeze_body) {
+    const Vec3& wd = body.omega_dot_body_radps2;
+    rin.hub_acceleration_body_mps2 =
+        body.velocity_dot_body_mps2 + w.cross(vel) + wd.cross(hub_b) + w.cross(w.cross(hub_b));
+    rin.omega_dot_body_radps2 = wd;
+    dyn = m_rotor.dynamics(rin, aero);
+    bin.force_body_N = dyn.force_body_N + other_force;
+    bin.moment_body_Nm = dyn.moment_body_Nm + other_moment;
+    body = m_body.evaluate(bin);
+  }
 
   StateVector xd = StateVector::Zero();
   if (!in.freeze_body) {

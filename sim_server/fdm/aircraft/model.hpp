@@ -14,6 +14,8 @@
 //                     precede the blade dynamics, which feel dOmega/dt
 //   3b rotor dynamics blade flap / lag accelerations and the hub loads
 //   9 rigid body      sums all loads, gravity, quaternion kinematics
+//   3b, 9 again       free flight only: the blades with the body acceleration
+//                     predicted by the first pass (blade mass is weakly coupled)
 //
 // derivative() is pure: state, inputs -> state derivative (and optionally the
 // diagnostics of that evaluation). Nothing here reads a clock; integration

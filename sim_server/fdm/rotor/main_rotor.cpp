@@ -189,6 +189,8 @@ MainRotor::Dynamics MainRotor::dynamics(const Inputs& in, const Aero& aero) cons
   const Mat3 c_sb = c_bs.transpose();
   const Vec3 w_body_s = c_sb * in.omega_body_radps;
   const Vec3 g_s = c_sb * in.gravity_body_mps2;
+  const Vec3 a_hub_s = c_sb * in.hub_acceleration_body_mps2;
+  const Vec3 wdot_body_s = c_sb * in.omega_dot_body_radps2;
   const Vec3 z_r(0.0, 0.0, 1.0);
   const Vec3 hinge(0.0, e, 0.0);
   Vec3 f_hub_s = Vec3::Zero();
@@ -222,6 +224,10 @@ MainRotor::Dynamics MainRotor::dynamics(const Inputs& in, const Aero& aero) cons
     const Vec3 a_hinge = alpha_f.cross(hinge) + w.cross(w.cross(hinge));
     const Vec3 g_r = c_rs * g_s;
     const Vec3 inert = alpha_f.cross(s) + w.cross(w.cross(s)) + 2.0 * w.cross(s_dot);
+    // What the blade equations add for the body's own acceleration.
+    const Vec3 wdot_r = c_rs * wdot_body_s;
+    const Vec3 a_hinge_blade = a_hinge + c_rs * a_hub_s + wdot_r.cross(hinge);
+    const Vec3 inert_blade = inert + wdot_r.cross(s);
 
     // Lag spring and the non-linear damper (odd in the stroke rate).
     const double stroke_rate = m_p.lag_damper_arm_m * dd;
@@ -231,10 +237,10 @@ MainRotor::Dynamics MainRotor::dynamics(const Inputs& in, const Aero& aero) cons
                                     m_p.lag_damper_arm_m * damper_force;  // on the blade, about k_delta
 
     const double beta_ddot =
-        (aero.q_beta_Nm[bi] - big_s * s_beta.dot(a_hinge - g_r) - big_i * s_beta.dot(inert)) / big_i -
+        (aero.q_beta_Nm[bi] - big_s * s_beta.dot(a_hinge_blade - g_r) - big_i * s_beta.dot(inert_blade)) / big_i -
         s_beta.dot(quad);
     const double delta_ddot = ((aero.q_delta_Nm[bi] + lag_hinge_moment -
-                                big_s * s_delta.dot(a_hinge - g_r) - big_i * s_delta.dot(inert)) /
+                                big_s * s_delta.dot(a_hinge_blade - g_r) - big_i * s_delta.dot(inert_blade)) /
                                    big_i -
                                s_delta.dot(quad)) /
                               (cb * cb);

@@ -13,9 +13,12 @@
 //   |s_beta| = 1, |s_delta| = cos beta):
 //   I s_q . s'' = Q_q - S s_q . (a_H - g) - I s_q . (alpha_f x s + w x (w x s) + 2 w x s')
 //   w = omega_b + Omega z_r, alpha_f = Omega' z_r + Omega omega_b x z_r,
-//   a_H = alpha_f x (e y_r) + w x (w x e y_r) (hinge acceleration; the hub's
-//   translational and the body's angular accelerations are neglected in the
-//   blade equations, their blade mass being carried by the rigid body),
+//   a_H = a_hub + (alpha_f + omega_b') x (e y_r) + w x (w x e y_r) (hinge
+//   acceleration) and alpha_f + omega_b' in the alpha term: the blade feels the
+//   hub's inertial acceleration and the body's angular acceleration (inputs,
+//   zero when the body is held). The hinge shear passed to the hub leaves
+//   those two out: the rigid body's mass and inertia already carry the blade
+//   mass moving with the body.
 //   Q_q = sum over segments of rho s_q . F_aero, and for lag also the spring
 //   -K delta and the damper -arm F_damper(arm delta').
 // In vacuum this gives the flap frequency sqrt(1 + e S / I) and the lag
@@ -97,6 +100,10 @@ class MainRotor {
     double azimuth_rad = 0.0;  // of blade 0; blade k leads by k * 90 deg
     double omega_radps = 0.0;
     double omega_dot_radps2 = 0.0;  // from the drive train (dynamics only)
+    // Inertial acceleration of the hub point and body angular acceleration,
+    // body axes (dynamics only; zero when the body is frozen).
+    Eigen::Vector3d hub_acceleration_body_mps2 = Eigen::Vector3d::Zero();
+    Eigen::Vector3d omega_dot_body_radps2 = Eigen::Vector3d::Zero();
     std::array<BladeState, k_blades> blades{};
     BladePitch pitch;
     Eigen::Vector3d hub_velocity_air_body_mps = Eigen::Vector3d::Zero();  // hub velocity minus steady wind

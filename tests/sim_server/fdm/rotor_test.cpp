@@ -203,3 +203,41 @@ TEST(MainRotorSegments, ExternalVelocityEntersAsAirVelocity) {
   model.derivative(x, airwake, &gust);
   EXPECT_GT(gust.rotor_aero.thrust_N, 1.05 * pp.rotor_aero.thrust_N);
 }
+
+TEST(MainRotorBlade, ConingRespondsToLoadFactor) {
+  // In vacuum the equilibrium coning is set by the blade weight against the
+  // centrifugal stiffness: (I + e S) Omega^2 beta = -S (a_up + g). An upward
+  // hub acceleration of 1 g doubles the droop.
+  auto p = test::uh60a().main_rotor;
+  p.shaft_tilt_rad = 0.0;
+  const MainRotor rotor(p);
+  const auto equilibrium = [&](double a_up) {
+    MainRotor::Inputs in;
+    in.omega_radps = 27.0;
+    in.density_kgpm3 = 0.0;
+    in.gravity_body_mps2 = Eigen::Vector3d(0.0, 0.0, pilcfd::units::g0_mps2);
+    in.hub_acceleration_body_mps2 = Eigen::Vector3d(0.0, 0.0, -a_up);
+    const auto beta_ddot = [&](double beta) {
+      for (auto& b : in.blades) {
+        b = BladeState{beta, 0.0, 0.0, 0.0};
+      }
+      return rotor.dynamics(in, rotor.aerodynamics(in)).beta_ddot_radps2[0];
+    };
+    double b0 = 0.0;
+    double b1 = -0.01;
+    for (int i = 0; i < 20 && std::abs(b1 - b0) > 1e-14; ++i) {
+      const double f0 = beta_ddot(b0);
+      const double f1 = beta_ddot(b1);
+      const double b2 = b1 - f1 * (b1 - b0) / (f1 - f0);
+      b0 = b1;
+      b1 = b2;
+    }
+    return b1;
+  };
+  const double g = pilcfd::units::g0_mps2;
+  const double beta_g = equilibrium(0.0);
+  const double expected = -p.blade_first_moment_kgm * g /
+                          ((p.blade_flap_inertia_kgm2 + p.hinge_offset_m * p.blade_first_moment_kgm) * 27.0 * 27.0);
+  EXPECT_NEAR(beta_g, expected, 1e-3 * std::abs(expected));
+  EXPECT_NEAR(equilibrium(g) / beta_g, 2.0, 1e-3);
+}
