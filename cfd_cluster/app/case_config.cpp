@@ -239,6 +239,17 @@ CaseConfig load_case(const std::filesystem::path& file) {
           throw t.error("at_ft", "slice plane outside the domain");
         c.output.slices.push_back(s);
       }
+    if (out->has("probe_line"))
+      for (const Table& t : out->tables("probe_line")) {
+        ProbeLine l;
+        l.start_m = vec3_ft(t, "start_ft");
+        l.end_m = vec3_ft(t, "end_ft");
+        l.points = static_cast<int>(t.integer("points", 2, 100000));
+        for (const auto& x : {l.start_m, l.end_m})
+          for (std::size_t d = 0; d < 3; ++d)
+            if (x[d] < dlo[d] || x[d] > dhi[d]) throw t.error("start_ft", "probe line outside the domain");
+        c.output.probe_lines.push_back(l);
+      }
     if (auto aw = out->table_opt("airwake")) {
       c.output.airwake.enabled = true;
       c.output.airwake.min_m = vec3_ft(*aw, "min_ft");

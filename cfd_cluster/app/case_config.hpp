@@ -28,6 +28,7 @@ struct OutputSpec {
   long long checkpoint_every_steps = 0;
   std::filesystem::path restart_from;  // empty: start from rest / wind
   AirwakeSpec airwake;
+  std::vector<ProbeLine> probe_lines;
 };
 
 struct CaseConfig {

@@ -89,6 +89,12 @@ SolverRun::SolverRun(CaseConfig cfg, MPI_Comm world, RunOptions opt) : m_cfg(std
   } else if (m_cfg.source_kind == SourceKind::file) {
     m_sources = read_source_file(m_cfg.source_file.string());
   }
+  for (const ProbeLine& l : m_cfg.output.probe_lines)
+    for (int q = 0; q < l.points; ++q) {
+      const double t = l.points > 1 ? static_cast<double>(q) / (l.points - 1) : 0.0;
+      m_line_points.push_back({l.start_m[0] + t * (l.end_m[0] - l.start_m[0]), l.start_m[1] + t * (l.end_m[1] - l.start_m[1]),
+                               l.start_m[2] + t * (l.end_m[2] - l.start_m[2])});
+    }
   if (!m_cfg.output.restart_from.empty()) {
     read_checkpoint(m_cfg.output.restart_from, *m_solver);
   } else {
@@ -124,6 +130,8 @@ nlohmann::json SolverRun::run() {
   double cfl_seen = 0.0;
   long long cycles = 0, substeps_total = 0;
   double worst_residual = 0.0;
+  std::vector<std::array<double, 3>> line_sum(m_line_points.size(), {0.0, 0.0, 0.0});
+  long long line_count = 0;
   const auto& n = m_cfg.disk.normal;
   const double ln = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   m_timer->reset();
@@ -177,6 +185,13 @@ nlohmann::json SolverRun::run() {
         }
       }
     }
+    if (!m_line_points.empty() && S.time_s() >= m_cfg.average_from_s - 1e-9) {
+      ScopedPhase phase(m_timer.get(), Phase::sampling);
+      const auto v = sample_velocity(S, m_line_points);
+      for (std::size_t p = 0; p < v.size(); ++p)
+        for (std::size_t c = 0; c < 3; ++c) line_sum[p][c] += v[p][c];
+      ++line_count;
+    }
     output(q + 1 == steps);
     const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double wmax = m_comm->max(w);
@@ -227,6 +242,21 @@ nlohmann::json SolverRun::run() {
   j["cfl_max_seen"] = cfl_seen;
   j["poisson_worst_rel_residual"] = worst_residual;
   j["max_divergence_per_s"] = S.max_divergence_per_s();
+  if (!m_line_points.empty()) {
+    nlohmann::json lines = nlohmann::json::array();
+    std::size_t p = 0;
+    for (const ProbeLine& l : m_cfg.output.probe_lines) {
+      nlohmann::json x = nlohmann::json::array(), u = nlohmann::json::array();
+      for (int q = 0; q < l.points; ++q, ++p) {
+        x.push_back(m_line_points[p]);
+        std::array<double, 3> m{};
+        for (std::size_t c = 0; c < 3; ++c) m[c] = line_count ? line_sum[p][c] / static_cast<double>(line_count) : std::nan("");
+        u.push_back(m);
+      }
+      lines.push_back({{"points_m", x}, {"mean_velocity_mps", u}, {"samples", line_count}});
+    }
+    j["probe_lines"] = lines;
+  }
   if (m_cfg.source_kind == SourceKind::disk) {
     const double vh = momentum_vh_mps(m_cfg);
     // Time average from average_from_s (the sample of step q is at (q+1) dt

@@ -61,6 +61,7 @@ class SolverRun {
   std::vector<std::array<double, 3>> m_disk_points;
   std::vector<std::array<double, 3>> m_probe_points;
   std::vector<double> m_probe_depths_over_r;
+  std::vector<std::array<double, 3>> m_line_points;
 };
 
 }  // namespace pilcfd::cfd

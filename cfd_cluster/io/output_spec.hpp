@@ -18,4 +18,11 @@ struct AirwakeSpec {
   double start_s = 0.0;
 };
 
+// A line of points whose velocity is time-averaged from average_from_s and
+// reported in the result (outwash profiles, reattachment on a floor).
+struct ProbeLine {
+  std::array<double, 3> start_m{}, end_m{};
+  int points = 2;
+};
+
 }  // namespace pilcfd::cfd

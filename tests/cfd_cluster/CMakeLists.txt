@@ -17,3 +17,19 @@ add_test(NAME cfd.mpi_two_ranks
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_cfd_mpi>)
 set_tests_properties(cfd.mpi_two_ranks PROPERTIES LABELS functional TIMEOUT 300
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
+
+pilcfd_add_gtest(NAME test_cfd_config SOURCES config_test.cpp LIBS pilcfd::cfd_app LABELS unit)
+target_compile_definitions(test_cfd_config PRIVATE ${CFD_TEST_DEFS})
+
+# The executable on the smoke scenario, 2 ranks (writes slices, VTK,
+# checkpoint and the HDF5 airwake into the build tree), and a refusal.
+add_test(NAME cfd.solver_smoke_2ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:pilcfd-cfd-solver>
+          --case ${PROJECT_SOURCE_DIR}/scenarios/bench_hover_4ft_smoke.toml --json --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_run)
+set_tests_properties(cfd.solver_smoke_2ranks PROPERTIES LABELS regression TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\"disk_velocity_over_vh\""
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
+add_test(NAME cfd.solver_refuses_bad_case
+  COMMAND $<TARGET_FILE:pilcfd-cfd-solver> --case ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_unknown_key.toml)
+set_tests_properties(cfd.solver_refuses_bad_case PROPERTIES LABELS functional TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "refused: .*cfd.numerics.dt_seconds")

@@ -1,0 +1,105 @@
+// Scenario parsing: the shipped scenarios load; bad input is refused before
+// any work with the file, key and allowed range in the message.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "app/case_config.hpp"
+#include "pilcfd/common/config.hpp"
+
+using namespace pilcfd::cfd;
+using pilcfd::config::ConfigError;
+
+namespace {
+
+const std::string kBase = R"(
+[environment]
+wind_speed_kt = 25.0
+wind_over_deck_deg = 0.0
+[cfd.grid]
+domain_min_ft = [-200.0, -100.0, 0.0]
+domain_max_ft = [200.0, 100.0, 200.0]
+core_min_ft = [-80.0, -40.0, 0.0]
+core_max_ft = [80.0, 40.0, 80.0]
+core_spacing_ft = 8.0
+[cfd.numerics]
+dt_s = 0.05
+[cfd.boundaries]
+x_min = "inflow"
+x_max = "outflow"
+y_min = "slip"
+y_max = "slip"
+z_min = "no_slip"
+z_max = "slip"
+)";
+
+std::filesystem::path write(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("pilcfd_cfg_" + name + ".toml");
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string refusal(const std::string& name, const std::string& text) {
+  try {
+    load_case(write(name, text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << name << ": not refused";
+  return {};
+}
+
+}  // namespace
+
+TEST(CaseConfig, ShippedBenchScenarioIsThePeerGrid) {
+  const CaseConfig c = load_case(PILCFD_SOURCE_DIR "/scenarios/bench_hover_4ft.toml");
+  EXPECT_EQ(c.cells(), 373248);
+  EXPECT_NEAR(c.min_spacing_m, 1.2192, 1e-9);
+  EXPECT_EQ(c.source_kind, SourceKind::disk);
+  EXPECT_NEAR(c.disk.thrust_N, 16000.0 * 4.4482216152605, 1e-6);
+  EXPECT_NEAR(momentum_vh_mps(c), 11.76, 0.01);
+  const CaseConfig s = load_case(PILCFD_SOURCE_DIR "/scenarios/bench_hover_4ft_smoke.toml");
+  EXPECT_LT(s.cells(), 40000);
+}
+
+TEST(CaseConfig, WindOverDeckAndFlightSideSectionsAccepted) {
+  const CaseConfig c = load_case(write("ok", kBase + "[aircraft]\nmass_lb = 16000\n[pacing]\nmode = \"lockstep\"\n"));
+  EXPECT_NEAR(c.bc.wind_mps[0], 25.0 * 1852.0 / 3600.0, 1e-9);
+  EXPECT_NEAR(c.bc.wind_mps[1], 0.0, 1e-12);
+  const auto base30 = std::string(kBase).replace(kBase.find("wind_over_deck_deg = 0.0"), 24, "wind_over_deck_deg = 30.0");
+  const CaseConfig d = load_case(write("wod", base30));
+  EXPECT_LT(d.bc.wind_mps[1], 0.0);  // wind from starboard blows toward port (-y, West)
+}
+
+TEST(CaseConfig, UnknownKeyRefused) {
+  const auto m = refusal("unknown", kBase + "[cfd.output]\nvtk_every = 3\n");
+  EXPECT_NE(m.find("cfd.output.vtk_every"), std::string::npos) << m;
+}
+
+TEST(CaseConfig, CflTooHighRefused) {
+  const auto m = refusal("cfl", std::string(kBase).replace(kBase.find("dt_s = 0.05"), 11, "dt_s = 0.5"));
+  EXPECT_NE(m.find("CFL"), std::string::npos) << m;
+  EXPECT_NE(m.find("cfd.numerics.dt_s"), std::string::npos) << m;
+}
+
+TEST(CaseConfig, GeometryOutsideDomainRefused) {
+  const auto m = refusal("geo", kBase + "[[geometry.box]]\ncentre_ft = [190.0, 0.0, 20.0]\nsize_ft = [40.0, 20.0, 40.0]\n");
+  EXPECT_NE(m.find("outside the domain"), std::string::npos) << m;
+  const auto s = refusal("ship", kBase + "[[geometry.ship]]\ndeck_origin_ft = [0.0, 0.0, 23.0]\n");
+  EXPECT_NE(m.find("geometry.box"), std::string::npos) << m;
+  EXPECT_NE(s.find("ship"), std::string::npos) << s;
+}
+
+TEST(CaseConfig, GridTooLargeForMemoryRefused) {
+  auto big = std::string(kBase).replace(kBase.find("core_spacing_ft = 8.0"), 21, "core_spacing_ft = 1.0");
+  big.replace(big.find("dt_s = 0.05"), 11, "dt_s = 0.005\nmemory_limit_gb = 0.2");
+  const auto m = refusal("mem", big);
+  EXPECT_NE(m.find("GB"), std::string::npos) << m;
+  EXPECT_NE(m.find("cfd.grid.core_spacing_ft"), std::string::npos) << m;
+}
+
+TEST(CaseConfig, OutOfRangeValueNamesTheRange) {
+  const auto m = refusal("ratio", kBase.substr(0, kBase.find("[cfd.numerics]")) + "max_stretch_ratio = 1.3\n" +
+                                      kBase.substr(kBase.find("[cfd.numerics]")));
+  EXPECT_NE(m.find("max_stretch_ratio"), std::string::npos) << m;
+}
