@@ -129,6 +129,50 @@ TEST_F(RunRegression, TrimSweepShowsThePowerBucket) {
   EXPECT_TRUE(fs::exists(dir / "trim_sweep.csv"));
 }
 
+TEST_F(RunRegression, FreezeHoldsTheBodyThenFreeFlightStarts) {
+  auto dir = run_dir("freeze");
+  fs::create_directories(dir);
+  auto file = dir / "freeze.toml";
+  {
+    std::ifstream in(scenario("hover_hold.toml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string t = ss.str();
+    t.replace(t.find("freeze_s = 0"), 12, "freeze_s = 3");
+    t.replace(t.find("free_flight_s = 30"), 18, "free_flight_s = 5");
+    t.replace(t.find("../data/uh60a"), 13, std::string(PILCFD_SCENARIOS) + "/../data/uh60a");
+    std::ofstream(file) << t;
+  }
+  std::string out;
+  ASSERT_EQ(sim("run " + file.string() + " --out " + (dir / "run").string(), &out), 0) << out;
+  std::ifstream in(dir / "run" / "timeseries.csv");
+  std::string line;
+  std::getline(in, line);
+  int freeze_rows = 0, free_rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string t, phase, north, east, down;
+    std::getline(row, t, ',');
+    std::getline(row, phase, ',');
+    std::getline(row, north, ',');
+    std::getline(row, east, ',');
+    std::getline(row, down, ',');
+    if (phase == "freeze") {
+      ++freeze_rows;
+      // Body held at the trim point while the rotor turns.
+      EXPECT_EQ(std::stod(north), 0.0) << line;
+      EXPECT_EQ(std::stod(east), 0.0) << line;
+      EXPECT_NEAR(std::stod(down), -200 * 0.3048, 1e-6) << line;
+    } else {
+      EXPECT_EQ(phase, "free_flight");
+      ++free_rows;
+    }
+  }
+  EXPECT_EQ(freeze_rows, 300);
+  EXPECT_EQ(free_rows, 500);
+  EXPECT_DOUBLE_EQ(summary(dir / "run")["duration_s"].get<double>(), 8.0);
+}
+
 TEST_F(RunRegression, BadInputIsRefusedBeforeAnyOutput) {
   auto dir = run_dir("bad");
   fs::create_directories(dir);
