@@ -105,6 +105,9 @@ CaseConfig load_case(const std::filesystem::path& file) {
   c.dt_s = num.number("dt_s", 1e-5, 1.0);
   c.steps = num.integer_or("steps", 10, 0, 100000000);
   c.flow.rk_stages = static_cast<int>(num.integer_or("rk_stages", 3, 2, 3));
+  c.flow.projection = num.choice_or("projection", "final_stage", {"final_stage", "every_stage"}) == "final_stage"
+                          ? Projection::final_stage
+                          : Projection::every_stage;
   num.choice_or("convection", "upwind5", {"upwind5"});
   c.poisson = num.choice_or("poisson_solver", "multigrid", {"multigrid", "hypre_pfmg"}) == "multigrid"
                   ? PoissonSolverKind::multigrid

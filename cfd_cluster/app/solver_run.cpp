@@ -204,6 +204,8 @@ nlohmann::json SolverRun::run() {
   j["ranks"] = m_comm->size();
   j["decomposition"] = m_comm->dims();
   j["dt_s"] = dt;
+  j["rk_stages"] = m_cfg.flow.rk_stages;
+  j["projection"] = m_cfg.flow.projection == Projection::final_stage ? "final_stage" : "every_stage";
   j["steps"] = steps;
   j["timed_steps"] = wall.size();
   j["sim_time_s"] = S.time_s();
@@ -242,6 +244,7 @@ nlohmann::json SolverRun::run() {
   j["cfl_max_seen"] = cfl_seen;
   j["poisson_worst_rel_residual"] = worst_residual;
   j["max_divergence_per_s"] = S.max_divergence_per_s();
+  j["average_from_s"] = m_cfg.average_from_s;
   if (!m_line_points.empty()) {
     nlohmann::json lines = nlohmann::json::array();
     std::size_t p = 0;
@@ -274,7 +277,6 @@ nlohmann::json SolverRun::run() {
     j["momentum_vh_mps"] = vh;
     j["disk_velocity_over_vh"] = vd / vh;
     j["induced_power_W"] = m_cfg.disk.thrust_N * vd;
-    j["average_from_s"] = m_cfg.average_from_s;
     nlohmann::json wake = nlohmann::json::array();
     for (std::size_t d = 0; d < m_probe_depths_over_r.size(); ++d)
       wake.push_back({{"depth_over_R", m_probe_depths_over_r[d]}, {"mean_velocity_mps", avg(probe_v[d])},

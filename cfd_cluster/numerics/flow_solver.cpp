@@ -40,7 +40,6 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
     m_rhs[cu] = Field3(nx, ny, nz, g);
     m_f[cu] = Field3(nx, ny, nz, g);
   }
-  m_flux = Field3(nx, ny, nz, g);
   m_p = Field3(nx, ny, nz, 1);
   m_div = Field3(nx, ny, nz, 1);
 
@@ -258,92 +257,120 @@ void FlowSolver::fill_velocity_ghosts() {
     }
 }
 
-// Flux of component C through the low-side interface, along D, of every
-// location in the update range (extended by one along D), convective minus
-// viscous; then its divergence is subtracted from the right-hand side.
+namespace {
+
+// Flux of component C through the low-side interface, along D, of the
+// locations i0..i1 of one grid row (base index b): convective (5th-order
+// upwind-biased, first-order upwind next to solids) minus viscous. `invd` is
+// 1 / (distance between the two locations the interface separates): indexed
+// by i along x, a single value along y and z.
 template <int C, int D, bool kSolid>
-void FlowSolver::flux_pass(Field3& T) {
-  const Field3& uc = m_u[C];
-  const Field3& ud = m_u[D];
+inline void flux_row(const double* Q, const double* A, const unsigned char* near, std::ptrdiff_t sC,
+                     std::ptrdiff_t sD, double nu, const double* invd, std::size_t b, int i0, int i1,
+                     double* out) {
+  for (int i = i0; i <= i1; ++i) {
+    const std::size_t x = b + static_cast<std::size_t>(i);
+    const double a = 0.5 * (A[x] + A[x - static_cast<std::size_t>(sC)]);
+    const double qm3 = Q[x - static_cast<std::size_t>(3 * sD)], qm2 = Q[x - static_cast<std::size_t>(2 * sD)],
+                 qm1 = Q[x - static_cast<std::size_t>(sD)], q0 = Q[x], q1 = Q[x + static_cast<std::size_t>(sD)],
+                 q2 = Q[x + static_cast<std::size_t>(2 * sD)];
+    const double central = (qm3 - 8.0 * qm2 + 37.0 * qm1 + 37.0 * q0 - 8.0 * q1 + q2) * (1.0 / 60.0);
+    const double diss = (qm3 - 5.0 * qm2 + 10.0 * qm1 - 10.0 * q0 + 5.0 * q1 - q2) * (1.0 / 60.0);
+    double phi = a * central + std::fabs(a) * diss;
+    if constexpr (kSolid) {
+      if (near[x] | near[x - static_cast<std::size_t>(sC)]) phi = a * 0.5 * (qm1 + q0) + 0.5 * std::fabs(a) * (qm1 - q0);
+    }
+    const double w = D == 0 ? invd[i] : invd[0];
+    out[i] = phi - nu * (q0 - qm1) * w;
+  }
+}
+
+}  // namespace
+
+// Right-hand side of component C on its update range in one sweep over the
+// grid rows: the source term f / (rho V), then minus the divergence of the
+// fluxes along x, y and z (in that order). The fluxes live in row buffers
+// (x: the row; y: the previous row; z: the previous plane), so no flux field
+// goes through memory; every interface flux is computed once.
+template <int C, bool kSolid>
+void FlowSolver::momentum_component() {
+  const auto cu = static_cast<std::size_t>(C);
+  const Field3& uc = m_u[cu];
   const double* Q = uc.data();
-  const double* A = ud.data();
-  double* F = T.data();
-  double* R = m_rhs[C].data();
-  const std::ptrdiff_t sC = uc.stride(C), sD = uc.stride(D);
+  const double* A0 = m_u[0].data();
+  const double* A1 = m_u[1].data();
+  const double* A2 = m_u[2].data();
+  const double* Fsrc = m_f[cu].data();
+  double* R = m_rhs[cu].data();
+  const unsigned char* near = m_near_solid.data();
+  const std::ptrdiff_t sC = uc.stride(C), s1 = uc.stride(1), s2 = uc.stride(2);
   const double nu = m_settings.nu_m2ps;
+  const double inv_rho = 1.0 / m_settings.density_kgpm3;
   const int g = kGhost;
-  // Distance between the two locations an interface separates, and width of
-  // the control volume, along D, indexed by the D index + g.
-  const std::vector<double>& inv_dist = C == D ? m_inv_dx[D] : m_inv_dxc[D];
-  const std::vector<double>& inv_h = C == D ? m_inv_dxc[D] : m_inv_dx[D];
+  // Distance between the two locations an interface separates (inv_dist)
+  // and width of the control volume (inv_h), along each axis, indexed by
+  // the index along that axis + g.
+  const std::vector<double>& id0 = C == 0 ? m_inv_dx[0] : m_inv_dxc[0];
+  const std::vector<double>& id1 = C == 1 ? m_inv_dx[1] : m_inv_dxc[1];
+  const std::vector<double>& id2 = C == 2 ? m_inv_dx[2] : m_inv_dxc[2];
+  const std::vector<double>& ih0 = C == 0 ? m_inv_dxc[0] : m_inv_dx[0];
+  const std::vector<double>& ih1 = C == 1 ? m_inv_dxc[1] : m_inv_dx[1];
+  const std::vector<double>& ih2 = C == 2 ? m_inv_dxc[2] : m_inv_dx[2];
+  const int o0 = g - (C == 0 ? 1 : 0), o1 = g - (C == 1 ? 1 : 0), o2 = g - (C == 2 ? 1 : 0);
   const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
   int lo[3] = {0, 0, 0}, hi[3] = {n[0] - 1, n[1] - 1, n[2] - 1};
   lo[C] = face_lo(C);
   hi[C] = face_hi(C);
-  int hiF[3] = {hi[0], hi[1], hi[2]};
-  hiF[D] += 1;
-  const unsigned char* near = m_near_solid.data();
-  for (int k = lo[2]; k <= hiF[2]; ++k)
-    for (int j = lo[1]; j <= hiF[1]; ++j) {
-      const std::size_t b = uc.index(0, j, k);
-      for (int i = lo[0]; i <= hiF[0]; ++i) {
-        const std::size_t x = b + static_cast<std::size_t>(i);
-        const int di = D == 0 ? i : D == 1 ? j : k;
-        const double a = 0.5 * (A[x] + A[x - sC]);
-        const double qm3 = Q[x - 3 * sD], qm2 = Q[x - 2 * sD], qm1 = Q[x - sD], q0 = Q[x], q1 = Q[x + sD],
-                     q2 = Q[x + 2 * sD];
-        const double central = (qm3 - 8.0 * qm2 + 37.0 * qm1 + 37.0 * q0 - 8.0 * q1 + q2) * (1.0 / 60.0);
-        const double diss = (qm3 - 5.0 * qm2 + 10.0 * qm1 - 10.0 * q0 + 5.0 * q1 - q2) * (1.0 / 60.0);
-        double phi = a * central + std::fabs(a) * diss;
-        if constexpr (kSolid) {
-          if (near[x] | near[x - sC]) phi = a * 0.5 * (qm1 + q0) + 0.5 * std::fabs(a) * (qm1 - q0);
-        }
-        F[x] = phi - nu * (q0 - qm1) * inv_dist[static_cast<std::size_t>(di + g - (C == D ? 1 : 0))];
-      }
-    }
-  for (int k = lo[2]; k <= hi[2]; ++k)
+  const std::size_t row = static_cast<std::size_t>(n[0] + 2);
+  m_row_x.resize(row);
+  m_row_y0.resize(row);
+  m_row_y1.resize(row);
+  m_row_z1.resize(row);
+  m_plane_z.resize(row * static_cast<std::size_t>(hi[1] - lo[1] + 1));
+  double* fx = m_row_x.data();
+  double* fy0 = m_row_y0.data();
+  double* fy1 = m_row_y1.data();
+  double* fz1 = m_row_z1.data();
+  for (int j = lo[1]; j <= hi[1]; ++j)
+    flux_row<C, 2, kSolid>(Q, A2, near, sC, s2, nu, &id2[static_cast<std::size_t>(lo[2] + o2)], uc.index(0, j, lo[2]),
+                           lo[0], hi[0], m_plane_z.data() + row * static_cast<std::size_t>(j - lo[1]));
+  for (int k = lo[2]; k <= hi[2]; ++k) {
+    flux_row<C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(lo[1] + o1)], uc.index(0, lo[1], k),
+                           lo[0], hi[0], fy0);
     for (int j = lo[1]; j <= hi[1]; ++j) {
       const std::size_t b = uc.index(0, j, k);
+      flux_row<C, 0, kSolid>(Q, A0, near, sC, 1, nu, id0.data() + o0, b, lo[0], hi[0] + 1, fx);
+      flux_row<C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(j + 1 + o1)],
+                             b + static_cast<std::size_t>(s1), lo[0], hi[0], fy1);
+      flux_row<C, 2, kSolid>(Q, A2, near, sC, s2, nu, &id2[static_cast<std::size_t>(k + 1 + o2)],
+                             b + static_cast<std::size_t>(s2), lo[0], hi[0], fz1);
+      double* fzl = m_plane_z.data() + row * static_cast<std::size_t>(j - lo[1]);
+      const double ihy = ih1[static_cast<std::size_t>(j + g)], ihz = ih2[static_cast<std::size_t>(k + g)];
+      const double w = inv_rho * ihy * ihz;
+      const double* ihx = ih0.data() + g;
       for (int i = lo[0]; i <= hi[0]; ++i) {
         const std::size_t x = b + static_cast<std::size_t>(i);
-        const int di = D == 0 ? i : D == 1 ? j : k;
-        R[x] -= (F[x + sD] - F[x]) * inv_h[static_cast<std::size_t>(di + g)];
+        double r = Fsrc[x] * w * ihx[i];
+        r -= (fx[i + 1] - fx[i]) * ihx[i];
+        r -= (fy1[i] - fy0[i]) * ihy;
+        r -= (fz1[i] - fzl[i]) * ihz;
+        R[x] = r;
+        fzl[i] = fz1[i];
       }
+      std::swap(fy0, fy1);
     }
+  }
 }
 
 void FlowSolver::momentum_rhs() {
-  const double inv_rho = 1.0 / m_settings.density_kgpm3;
-  const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
-  const int g = kGhost;
-  // Source term first: f / (rho V) with V the face's control volume.
-  for (int c = 0; c < 3; ++c) {
-    const auto cu = static_cast<std::size_t>(c);
-    Field3& R = m_rhs[cu];
-    const Field3& f = m_f[cu];
-    int lo[3] = {0, 0, 0}, hi[3] = {n[0] - 1, n[1] - 1, n[2] - 1};
-    lo[c] = face_lo(c);
-    hi[c] = face_hi(c);
-    const auto& ih0 = c == 0 ? m_inv_dxc[0] : m_inv_dx[0];
-    const auto& ih1 = c == 1 ? m_inv_dxc[1] : m_inv_dx[1];
-    const auto& ih2 = c == 2 ? m_inv_dxc[2] : m_inv_dx[2];
-    R.fill(0.0);
-    for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j) {
-        const double w = inv_rho * ih1[static_cast<std::size_t>(j + g)] * ih2[static_cast<std::size_t>(k + g)];
-        const std::size_t b = R.index(0, j, k);
-        for (int i = lo[0]; i <= hi[0]; ++i)
-          R.data()[b + static_cast<std::size_t>(i)] = f.data()[b + static_cast<std::size_t>(i)] * w * ih0[static_cast<std::size_t>(i + g)];
-      }
-  }
   if (m_has_solid) {
-    flux_pass<0, 0, true>(m_flux); flux_pass<0, 1, true>(m_flux); flux_pass<0, 2, true>(m_flux);
-    flux_pass<1, 0, true>(m_flux); flux_pass<1, 1, true>(m_flux); flux_pass<1, 2, true>(m_flux);
-    flux_pass<2, 0, true>(m_flux); flux_pass<2, 1, true>(m_flux); flux_pass<2, 2, true>(m_flux);
+    momentum_component<0, true>();
+    momentum_component<1, true>();
+    momentum_component<2, true>();
   } else {
-    flux_pass<0, 0, false>(m_flux); flux_pass<0, 1, false>(m_flux); flux_pass<0, 2, false>(m_flux);
-    flux_pass<1, 0, false>(m_flux); flux_pass<1, 1, false>(m_flux); flux_pass<1, 2, false>(m_flux);
-    flux_pass<2, 0, false>(m_flux); flux_pass<2, 1, false>(m_flux); flux_pass<2, 2, false>(m_flux);
+    momentum_component<0, false>();
+    momentum_component<1, false>();
+    momentum_component<2, false>();
   }
 }
 
@@ -382,15 +409,22 @@ void FlowSolver::correct(double dte) {
     lo[c] = face_lo(c);
     hi[c] = face_hi(c);
     const std::ptrdiff_t sp = m_p.stride(c);
+    // Row by row; inactive faces take a zero correction (branch-free, so
+    // the row vectorises).
     for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          const std::size_t x = u.index(i, j, k);
-          if (!act[x]) continue;
-          const std::size_t pc = m_p.index(i, j, k);
-          const int di = c == 0 ? i : c == 1 ? j : k;
-          u.data()[x] -= dte * (P[pc] - P[pc - static_cast<std::size_t>(sp)]) * idxc[static_cast<std::size_t>(di + kGhost)];
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        double* U = u.data() + u.index(0, j, k);
+        const unsigned char* A = act + u.index(0, j, k);
+        const double* Pr = P + m_p.index(0, j, k);
+        const double* Pm = Pr - sp;
+        if (c == 0) {
+          const double* ig = idxc.data() + kGhost;
+          for (int i = lo[0]; i <= hi[0]; ++i) U[i] -= static_cast<double>(A[i]) * dte * (Pr[i] - Pm[i]) * ig[i];
+        } else {
+          const double ig = idxc[static_cast<std::size_t>((c == 1 ? j : k) + kGhost)];
+          for (int i = lo[0]; i <= hi[0]; ++i) U[i] -= static_cast<double>(A[i]) * dte * (Pr[i] - Pm[i]) * ig;
         }
+      }
     // Outflow boundary faces: p = 0 on the face, one-sided gradient.
     const int na = m_block.axis[cu].n;
     for (int s = 0; s < 2; ++s) {
@@ -481,9 +515,19 @@ StepReport FlowSolver::step(double dt) {
         const double* R = m_rhs[cu].data();
         const unsigned char* act = m_active[cu].data();
         const std::size_t N = m_u[cu].size();
-        for (std::size_t x = 0; x < N; ++x)
-          if (act[x]) U[x] = a * U0[x] + b * (U[x] + dt * R[x]);
+        for (std::size_t x = 0; x < N; ++x) {
+          const double v = a * U0[x] + b * (U[x] + dt * R[x]);
+          U[x] = act[x] ? v : U[x];
+        }
       }
+    }
+    if (m_settings.projection == Projection::final_stage && s + 1 < stages) {
+      // Intermediate stage: the last pressure's gradient stands in for the
+      // stage's own projection.
+      ScopedPhase phase(m_timer, Phase::poisson);
+      outflow_faces();
+      correct(bs[s] * dt);
+      continue;
     }
     const StepReport r = project(bs[s] * dt);
     rep.poisson_cycles += r.poisson_cycles;
@@ -500,16 +544,25 @@ StepReport FlowSolver::step(double dt) {
 
 double FlowSolver::cfl(double dt) const {
   double m = 0.0;
-  const auto& ax = m_block.axis;
+  const std::ptrdiff_t sy = m_u[0].stride(1), sz = m_u[0].stride(2);
+  const double* ix = m_inv_dx[0].data() + kGhost;
   for (int k = 0; k < m_block.nz(); ++k)
-    for (int j = 0; j < m_block.ny(); ++j)
+    for (int j = 0; j < m_block.ny(); ++j) {
+      const std::size_t b = m_u[0].index(0, j, k);
+      const double* U = m_u[0].data() + b;
+      const double* V = m_u[1].data() + b;
+      const double* W = m_u[2].data() + b;
+      const unsigned char* M = m_mask.data.data() + m_mask.index(0, j, k);
+      const double iy = 0.5 * m_inv_dx[1][static_cast<std::size_t>(j + kGhost)];
+      const double iz = 0.5 * m_inv_dx[2][static_cast<std::size_t>(k + kGhost)];
+      double row = 0.0;
       for (int i = 0; i < m_block.nx(); ++i) {
-        if (m_mask(i, j, k) != kFluid) continue;
-        const double c = (0.5 * (std::fabs(m_u[0](i, j, k)) + std::fabs(m_u[0](i + 1, j, k)))) / ax[0].width(i) +
-                         (0.5 * (std::fabs(m_u[1](i, j, k)) + std::fabs(m_u[1](i, j + 1, k)))) / ax[1].width(j) +
-                         (0.5 * (std::fabs(m_u[2](i, j, k)) + std::fabs(m_u[2](i, j, k + 1)))) / ax[2].width(k);
-        m = std::max(m, c);
+        const double c = 0.5 * (std::fabs(U[i]) + std::fabs(U[i + 1])) * ix[i] +
+                         (std::fabs(V[i]) + std::fabs(V[i + sy])) * iy + (std::fabs(W[i]) + std::fabs(W[i + sz])) * iz;
+        row = std::max(row, M[i] == kFluid ? c : 0.0);
       }
+      m = std::max(m, row);
+    }
   return m_comm.max(m * dt);
 }
 

@@ -13,9 +13,13 @@
 // face values. Its dissipation is the only sub-grid model (implicit LES).
 // Within 3 cells of a solid cell the reconstruction falls back to first-order
 // upwind. Viscous term: 2nd-order central on the stretched grid.
-// Time: SSP Runge-Kutta (3 stages: Shu-Osher; 2 stages: Heun), each stage
-// followed by a pressure projection (Chorin), so every stage is discretely
-// divergence-free. Sign: f is the force of the sources ON the air (N).
+// Time: SSP Runge-Kutta (3 stages: Shu-Osher; 2 stages: Heun). Projection
+// (Chorin) either after every stage (`every_stage`: every stage discretely
+// divergence-free) or after the final stage only (`final_stage`: the earlier
+// stages subtract the gradient of the last pressure, b_s dt grad p^n, which
+// keeps them divergence-free to O(dt) and costs one Poisson solve per step
+// instead of one per stage; the end-of-step field is discretely
+// divergence-free either way, and the final solve is warm-started from p^n). Sign: f is the force of the sources ON the air (N).
 //
 // Boundaries: per domain face inflow (velocity = wind), outflow (zero-
 // gradient velocity, p = 0), slip wall, no-slip wall, periodic. Solid cells
@@ -42,10 +46,13 @@ struct FlowBoundaries {
   std::array<double, 3> wind_mps{0.0, 0.0, 0.0};
 };
 
+enum class Projection { every_stage, final_stage };
+
 struct FlowSettings {
   double density_kgpm3 = 1.225;
   double nu_m2ps = 1.5e-5;
   int rk_stages = 3;
+  Projection projection = Projection::final_stage;
   double poisson_rel_tol = 1e-3;
   int poisson_max_cycles = 30;
   MgSettings mg;
@@ -107,7 +114,7 @@ class FlowSolver {
 
  private:
   struct Mirror { std::size_t dst, src; double sign; };
-  template <int C, int D, bool kSolid> void flux_pass(Field3& out);
+  template <int C, bool kSolid> void momentum_component();
   void momentum_rhs();
   void apply_boundary(int axis);
   void outflow_faces();
@@ -122,7 +129,8 @@ class FlowSolver {
   FlowSettings m_settings;
   PhaseTimer* m_timer;
   std::array<Field3, 3> m_u, m_u0, m_rhs, m_f;
-  Field3 m_flux;
+  // Row and plane buffers of the fused flux sweep (momentum_component).
+  std::vector<double> m_row_x, m_row_y0, m_row_y1, m_row_z1, m_plane_z;
   Field3 m_p, m_div;
   std::array<std::vector<unsigned char>, 3> m_active;
   std::vector<unsigned char> m_near_solid;  // per location (Field3 layout)

@@ -433,35 +433,49 @@ void MultigridPoisson::vcycle(int l) {
   residual(L);
   Level& C = m_levels[static_cast<std::size_t>(l + 1)];
   const int fx = C.coarsened[0] ? 2 : 1, fy = C.coarsened[1] ? 2 : 1, fz = C.coarsened[2] ? 2 : 1;
+  // Summed restriction, row by row.
   for (int k = 0; k < C.n[2]; ++k)
-    for (int j = 0; j < C.n[1]; ++j)
+    for (int j = 0; j < C.n[1]; ++j) {
+      double* Cr = C.r.data() + C.r.index(0, j, k);
+      const double* CiD = C.inv_diag.data() + C.inv_diag.index(0, j, k);
       for (int i = 0; i < C.n[0]; ++i) {
         double s = 0.0;
         for (int c2 = 0; c2 < fz; ++c2)
-          for (int c1 = 0; c1 < fy; ++c1)
-            for (int c0 = 0; c0 < fx; ++c0) s += L.res(i * fx + c0, j * fy + c1, k * fz + c2);
-        C.r(i, j, k) = C.inv_diag(i, j, k) != 0.0 ? s : 0.0;
+          for (int c1 = 0; c1 < fy; ++c1) {
+            const double* F = L.res.data() + L.res.index(i * fx, j * fy + c1, k * fz + c2);
+            for (int c0 = 0; c0 < fx; ++c0) s += F[c0];
+          }
+        Cr[i] = CiD[i] != 0.0 ? s : 0.0;
       }
+    }
   C.p.fill(0.0);
   vcycle(l + 1);
   fill_ghosts(C, C.p);
   // Trilinear prolongation in index space: per coarsened axis the nearer
-  // coarse centre weighs 3/4, the farther 1/4.
+  // coarse centre weighs 3/4, the farther 1/4. Row by row: the four coarse
+  // rows a fine row reads are fixed by (j, k).
   for (int k = 0; k < L.n[2]; ++k) {
     const int K = k / fz, Kf = fz == 2 ? ((k & 1) ? K + 1 : K - 1) : K;
     const double wk = fz == 2 ? 0.75 : 1.0;
+    const double ck = 1.0 - wk;
     for (int j = 0; j < L.n[1]; ++j) {
       const int J = j / fy, Jf = fy == 2 ? ((j & 1) ? J + 1 : J - 1) : J;
       const double wj = fy == 2 ? 0.75 : 1.0;
+      const double cj = 1.0 - wj;
+      const double* a00 = C.p.data() + C.p.index(0, J, K);
+      const double* a10 = C.p.data() + C.p.index(0, Jf, K);
+      const double* a01 = C.p.data() + C.p.index(0, J, Kf);
+      const double* a11 = C.p.data() + C.p.index(0, Jf, Kf);
+      double* P = L.p.data() + L.p.index(0, j, k);
+      const double* iD = L.inv_diag.data() + L.inv_diag.index(0, j, k);
+      const double wi_c = fx == 2 ? 0.75 : 1.0;
+      const double ci = 1.0 - wi_c, wi = wi_c;
       for (int i = 0; i < L.n[0]; ++i) {
-        if (L.inv_diag(i, j, k) == 0.0) continue;
+        if (iD[i] == 0.0) continue;
         const int I = i / fx, If = fx == 2 ? ((i & 1) ? I + 1 : I - 1) : I;
-        const double wi = fx == 2 ? 0.75 : 1.0;
-        const double ci = 1.0 - wi, cj = 1.0 - wj, ck = 1.0 - wk;
-        double v = wk * (wj * (wi * C.p(I, J, K) + ci * C.p(If, J, K)) + cj * (wi * C.p(I, Jf, K) + ci * C.p(If, Jf, K)));
-        if (ck != 0.0)
-          v += ck * (wj * (wi * C.p(I, J, Kf) + ci * C.p(If, J, Kf)) + cj * (wi * C.p(I, Jf, Kf) + ci * C.p(If, Jf, Kf)));
-        L.p(i, j, k) += v;
+        double v = wk * (wj * (wi * a00[I] + ci * a00[If]) + cj * (wi * a10[I] + ci * a10[If]));
+        if (ck != 0.0) v += ck * (wj * (wi * a01[I] + ci * a01[If]) + cj * (wi * a11[I] + ci * a11[If]));
+        P[i] += v;
       }
     }
   }

@@ -56,9 +56,11 @@ TEST(Projection, DivergenceAtRoundOffRelativeToGradients) {
   EXPECT_LT(div / grad, 1e-10);
 }
 
-TEST(TaylorGreen, DecaysAtTheViscousRate) {
+class TaylorGreen : public ::testing::TestWithParam<Projection> {};
+
+TEST_P(TaylorGreen, DecaysAtTheViscousRate) {
   // 2-D Taylor-Green vortex (u = sin x cos y, v = -cos x sin y) in a periodic
-  // box: amplitude decays as exp(-2 nu t).
+  // box: amplitude decays as exp(-2 nu t), with either projection scheme.
   const int n = 32;
   const double L = 2.0 * kPi, nu = 0.05;
   const Block b = t::serial_block({t::uniform_faces(0, L, n), t::uniform_faces(0, L, n), t::uniform_faces(0, L / 8, 4)}, 3);
@@ -69,6 +71,7 @@ TEST(TaylorGreen, DecaysAtTheViscousRate) {
   fs.nu_m2ps = nu;
   fs.density_kgpm3 = 1.0;
   fs.poisson_rel_tol = 1e-10;
+  fs.projection = GetParam();
   FlowSolver s(b, comm, MaskField(n, n, 4, 3), bc, fs);
   const auto& a = b.axis;
   auto energy = [&] {
@@ -96,6 +99,9 @@ TEST(TaylorGreen, DecaysAtTheViscousRate) {
   EXPECT_NEAR(rate / exact, 1.0, 0.02);
   EXPECT_LT(s.max_divergence_per_s(), 1e-8);
 }
+
+INSTANTIATE_TEST_SUITE_P(Projection, TaylorGreen, ::testing::Values(Projection::every_stage, Projection::final_stage),
+                         [](const auto& p) { return p.param == Projection::every_stage ? "EveryStage" : "FinalStage"; });
 
 TEST(FreeStream, PreservedAlongSlipBlockedCells) {
   // A slip floor slab and a slip plate, both spanning the whole length, in a
