@@ -12,8 +12,10 @@ MpiComm::MpiComm(MPI_Comm world, const std::array<int, 3>& gn, const std::array<
   int dims[3] = {0, 0, 0};
   MPI_Dims_create(size, 3, dims);
   // MPI_Dims_create orders factors descending; give the larger factors to the
-  // longer axes.
-  std::array<int, 3> order{0, 1, 2};
+  // longer axes, and on equal lengths to the slower index (z, then y): the
+  // halo planes of a z split are contiguous rows in memory, those of an x
+  // split are strided single values.
+  std::array<int, 3> order{2, 1, 0};
   for (int a = 0; a < 3; ++a)
     for (int b = a + 1; b < 3; ++b)
       if (gn[static_cast<std::size_t>(order[static_cast<std::size_t>(b)])] > gn[static_cast<std::size_t>(order[static_cast<std::size_t>(a)])]) std::swap(order[static_cast<std::size_t>(a)], order[static_cast<std::size_t>(b)]);
@@ -69,17 +71,28 @@ void MpiComm::exchange_raw(T* const* data, std::size_t count, int sx, int sy, in
   recv[1].resize(down);
   send[1].resize(up);
   recv[0].resize(up);
+  // Visits the layers [first_layer, first_layer + layers) along `axis` of
+  // every field in a fixed order (the same on both sides), with the
+  // contiguous x index innermost where the plane contains x.
   auto walk = [&](int first_layer, int layers, auto&& fn) {
     std::size_t m = 0;
-    const int d1 = axis == 0 ? 1 : 0, d2 = axis == 2 ? 1 : 2;
-    for (std::size_t f = 0; f < count; ++f)
-      for (int b = 0; b < ext[d2]; ++b)
-        for (int a = 0; a < ext[d1]; ++a)
-          for (int l = 0; l < layers; ++l) {
-            const std::size_t idx = static_cast<std::size_t>(first_layer + l + g) * st[axis] +
-                                    static_cast<std::size_t>(a) * st[d1] + static_cast<std::size_t>(b) * st[d2];
-            fn(data[f][idx], m++);
+    if (axis == 0) {
+      for (std::size_t f = 0; f < count; ++f)
+        for (int b = 0; b < ext[2]; ++b)
+          for (int a = 0; a < ext[1]; ++a) {
+            T* row = data[f] + static_cast<std::size_t>(a) * st[1] + static_cast<std::size_t>(b) * st[2] +
+                     static_cast<std::size_t>(first_layer + g);
+            for (int l = 0; l < layers; ++l) fn(row[l], m++);
           }
+      return;
+    }
+    const int other = axis == 1 ? 2 : 1;  // the slow in-plane axis
+    for (std::size_t f = 0; f < count; ++f)
+      for (int b = 0; b < ext[other]; ++b)
+        for (int l = 0; l < layers; ++l) {
+          T* row = data[f] + static_cast<std::size_t>(first_layer + l + g) * st[axis] + static_cast<std::size_t>(b) * st[other];
+          for (int a = 0; a < ext[0]; ++a) fn(row[a], m++);
+        }
   };
   MPI_Request req[4];
   int nreq = 0;
