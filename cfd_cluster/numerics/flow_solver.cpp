@@ -37,7 +37,7 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
     const auto cu = static_cast<std::size_t>(c);
     m_u[cu] = Field3(nx, ny, nz, g);
     m_u0[cu] = Field3(nx, ny, nz, g);
-    m_rhs[cu] = Field3(nx, ny, nz, g);
+    m_unew[cu] = Field3(nx, ny, nz, g);
     m_f[cu] = Field3(nx, ny, nz, g);
   }
   m_p = Field3(nx, ny, nz, 1);
@@ -190,51 +190,48 @@ void FlowSolver::apply_boundary(int d) {
     for (int c = 0; c < 3; ++c) {
       Field3& u = m_u[static_cast<std::size_t>(c)];
       const double wind = m_bc.wind_mps[static_cast<std::size_t>(c)];
+      double* U = u.data();
       const std::ptrdiff_t sd = u.stride(d);
-      int lo[3], hi[3];
-      for (int e = 0; e < 3; ++e) { lo[e] = -g; hi[e] = u.n(e) + g; }
-      lo[d] = hi[d] = 0;
-      for (int k = lo[2]; k <= hi[2]; ++k)
-        for (int j = lo[1]; j <= hi[1]; ++j)
-          for (int i = lo[0]; i <= hi[0]; ++i) {
-            int b[3] = {i, j, k};
-            double* U = u.data();
-            if (c == d) {
-              // Normal component: boundary face b, ghosts beyond.
-              b[d] = s == 0 ? 0 : n;
-              const std::size_t f = u.index(b[0], b[1], b[2]);
-              const std::ptrdiff_t out = s == 0 ? -sd : sd;
-              if (kind == BoundaryKind::inflow) U[f] = wind;
-              if (kind == BoundaryKind::slip || kind == BoundaryKind::no_slip) U[f] = 0.0;
-              for (int m = 1; m <= g; ++m) {
-                const std::size_t gi = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + m * out);
-                const std::size_t ii = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) - m * out);
-                switch (kind) {
-                  case BoundaryKind::inflow: U[gi] = wind; break;
-                  case BoundaryKind::outflow: U[gi] = U[f]; break;
-                  default: U[gi] = -U[ii]; break;
-                }
-              }
-            } else {
-              // Tangential component: cell-centred along d, mirrored about
-              // the boundary face.
-              b[d] = s == 0 ? 0 : n - 1;
-              const std::size_t f = u.index(b[0], b[1], b[2]);
-              const std::ptrdiff_t out = s == 0 ? -sd : sd;
-              const int mmax = s == 0 ? g : g + 1;
-              for (int m = 1; m <= mmax; ++m) {
-                const std::size_t gi = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + m * out);
-                const int mi = std::min(m - 1, n - 1);
-                const std::size_t ii = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) - mi * out);
-                switch (kind) {
-                  case BoundaryKind::inflow: U[gi] = wind; break;
-                  case BoundaryKind::outflow: U[gi] = U[f]; break;
-                  case BoundaryKind::slip: U[gi] = U[ii]; break;
-                  default: U[gi] = -U[ii]; break;
-                }
-              }
-            }
+      const std::ptrdiff_t out = s == 0 ? -sd : sd;
+      // Normal component: the boundary face b and g ghosts beyond it;
+      // tangential: cell-centred along d, mirrored about the boundary face
+      // (g ghosts below, g + 1 above: the arrays hold the face n + g).
+      const bool normal = c == d;
+      const int b = normal ? (s == 0 ? 0 : n) : (s == 0 ? 0 : n - 1);
+      const int mmax = normal ? g : (s == 0 ? g : g + 1);
+      // One "line" per point of the boundary plane: along x in rows of
+      // length `len` where the plane contains x, single points otherwise.
+      auto line = [&](std::size_t f, int len) {
+        if (normal) {
+          if (kind == BoundaryKind::inflow)
+            for (int i = 0; i < len; ++i) U[f + static_cast<std::size_t>(i)] = wind;
+          if (kind == BoundaryKind::slip || kind == BoundaryKind::no_slip)
+            for (int i = 0; i < len; ++i) U[f + static_cast<std::size_t>(i)] = 0.0;
+        }
+        for (int m = 1; m <= mmax; ++m) {
+          double* G = U + static_cast<std::ptrdiff_t>(f) + m * out;
+          const int mi = normal ? m : std::min(m - 1, n - 1);
+          const double* I = U + static_cast<std::ptrdiff_t>(f) - mi * out;
+          const double* F = U + f;
+          switch (kind) {
+            case BoundaryKind::inflow: for (int i = 0; i < len; ++i) G[i] = wind; break;
+            case BoundaryKind::outflow: for (int i = 0; i < len; ++i) G[i] = F[i]; break;
+            case BoundaryKind::slip:
+              if (normal) for (int i = 0; i < len; ++i) G[i] = -I[i];
+              else for (int i = 0; i < len; ++i) G[i] = I[i];
+              break;
+            default: for (int i = 0; i < len; ++i) G[i] = -I[i]; break;
           }
+        }
+      };
+      if (d == 0) {
+        for (int k = -g; k <= u.n(2) + g; ++k)
+          for (int j = -g; j <= u.n(1) + g; ++j) line(u.index(b, j, k), 1);
+      } else {
+        const int len = u.n(0) + 2 * g + 1;
+        const int other = d == 1 ? 2 : 1;
+        for (int q = -g; q <= u.n(other) + g; ++q) line(d == 1 ? u.index(-g, b, q) : u.index(-g, q, b), len);
+      }
     }
   }
 }
@@ -293,15 +290,18 @@ inline void flux_row(const double* Q, const double* A, const unsigned char* near
 // (x: the row; y: the previous row; z: the previous plane), so no flux field
 // goes through memory; every interface flux is computed once.
 template <int C, bool kSolid>
-void FlowSolver::momentum_component() {
+void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_stage) {
   const auto cu = static_cast<std::size_t>(C);
   const Field3& uc = m_u[cu];
   const double* Q = uc.data();
+  // Stage start value: at the first stage the current field itself (a = 0).
+  const double* U0 = first_stage ? Q : m_u0[cu].data();
+  double* Unew = m_unew[cu].data();
+  const unsigned char* act = m_active[cu].data();
   const double* A0 = m_u[0].data();
   const double* A1 = m_u[1].data();
   const double* A2 = m_u[2].data();
   const double* Fsrc = m_f[cu].data();
-  double* R = m_rhs[cu].data();
   const unsigned char* near = m_near_solid.data();
   const std::ptrdiff_t sC = uc.stride(C), s1 = uc.stride(1), s2 = uc.stride(2);
   const double nu = m_settings.nu_m2ps;
@@ -354,7 +354,9 @@ void FlowSolver::momentum_component() {
         r -= (fx[i + 1] - fx[i]) * ihx[i];
         r -= (fy1[i] - fy0[i]) * ihy;
         r -= (fz1[i] - fzl[i]) * ihz;
-        R[x] = r;
+        // The RK stage update, inactive faces unchanged.
+        const double v = ka * U0[x] + kb * (Q[x] + dt * r);
+        Unew[x] = act[x] ? v : Q[x];
         fzl[i] = fz1[i];
       }
       std::swap(fy0, fy1);
@@ -362,15 +364,41 @@ void FlowSolver::momentum_component() {
   }
 }
 
-void FlowSolver::momentum_rhs() {
+void FlowSolver::stage_update(double a, double b, double dt, bool first_stage) {
   if (m_has_solid) {
-    momentum_component<0, true>();
-    momentum_component<1, true>();
-    momentum_component<2, true>();
+    momentum_component<0, true>(a, b, dt, first_stage);
+    momentum_component<1, true>(a, b, dt, first_stage);
+    momentum_component<2, true>(a, b, dt, first_stage);
   } else {
-    momentum_component<0, false>();
-    momentum_component<1, false>();
-    momentum_component<2, false>();
+    momentum_component<0, false>(a, b, dt, first_stage);
+    momentum_component<1, false>(a, b, dt, first_stage);
+    momentum_component<2, false>(a, b, dt, first_stage);
+  }
+  // Domain-boundary normal faces are outside the update range: carry them
+  // over (the boundary fill and the outflow condition rewrite them anyway).
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const Field3& from = m_u[du];
+    Field3& to = m_unew[du];
+    const int n = m_block.axis[du].n;
+    for (int side = 0; side < 2; ++side) {
+      if (!m_comm.physical_boundary(d, side)) continue;
+      int lo[3] = {0, 0, 0}, hi[3] = {m_block.nx() - 1, m_block.ny() - 1, m_block.nz() - 1};
+      lo[d] = hi[d] = side == 0 ? 0 : n;
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0]; i <= hi[0]; ++i) to(i, j, k) = from(i, j, k);
+    }
+  }
+  if (first_stage) {
+    // The field at the start of the step becomes the stage start value
+    // (no copy: the buffers rotate).
+    for (std::size_t c = 0; c < 3; ++c) {
+      std::swap(m_u0[c], m_u[c]);
+      std::swap(m_u[c], m_unew[c]);
+    }
+  } else {
+    for (std::size_t c = 0; c < 3; ++c) std::swap(m_u[c], m_unew[c]);
   }
 }
 
@@ -454,14 +482,23 @@ StepReport FlowSolver::project(double dte) {
   const Field3& v = m_u[1];
   const Field3& w = m_u[2];
   const double inv_dt = 1.0 / dte;
+  m_width_x.resize(static_cast<std::size_t>(nx));
+  for (int i = 0; i < nx; ++i) m_width_x[static_cast<std::size_t>(i)] = ax[0].width(i);
+  const double* wx = m_width_x.data();
+  const std::ptrdiff_t sy = u.stride(1), sz = u.stride(2);
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const double dy = ax[1].width(j), dz = ax[2].width(k);
+      const std::size_t b = u.index(0, j, k);
+      const double* U = u.data() + b;
+      const double* V = v.data() + b;
+      const double* W = w.data() + b;
+      const unsigned char* M = m_mask.data.data() + m_mask.index(0, j, k);
+      double* Dv = m_div.data() + m_div.index(0, j, k);
       for (int i = 0; i < nx; ++i) {
-        const double dx = ax[0].width(i);
-        const double flux = (u(i + 1, j, k) - u(i, j, k)) * dy * dz + (v(i, j + 1, k) - v(i, j, k)) * dx * dz +
-                            (w(i, j, k + 1) - w(i, j, k)) * dx * dy;
-        m_div(i, j, k) = m_mask(i, j, k) == kFluid ? flux * inv_dt : 0.0;
+        const double dx = wx[i];
+        const double flux = (U[i + 1] - U[i]) * dy * dz + (V[i + sy] - V[i]) * dx * dz + (W[i + sz] - W[i]) * dx * dy;
+        Dv[i] = M[i] == kFluid ? flux * inv_dt : 0.0;
       }
     }
   const PoissonResult r = m_poisson->solve(m_p, m_div, m_settings.poisson_rel_tol, m_settings.poisson_max_cycles);
@@ -499,27 +536,13 @@ StepReport FlowSolver::step(double dt) {
   const double* as = stages == 3 ? a3 : a2;
   const double* bs = stages == 3 ? b3 : b2;
   StepReport rep;
-  for (int c = 0; c < 3; ++c) m_u0[static_cast<std::size_t>(c)].raw() = m_u[static_cast<std::size_t>(c)].raw();
   for (int s = 0; s < stages; ++s) {
     {
       ScopedPhase phase(m_timer, Phase::convection);
       // Stage 0 starts from the state the previous step (or the set-up)
       // left with its ghosts filled.
       if (s > 0) fill_velocity_ghosts();
-      momentum_rhs();
-      const double a = as[s], b = bs[s];
-      for (int c = 0; c < 3; ++c) {
-        const auto cu = static_cast<std::size_t>(c);
-        double* U = m_u[cu].data();
-        const double* U0 = m_u0[cu].data();
-        const double* R = m_rhs[cu].data();
-        const unsigned char* act = m_active[cu].data();
-        const std::size_t N = m_u[cu].size();
-        for (std::size_t x = 0; x < N; ++x) {
-          const double v = a * U0[x] + b * (U[x] + dt * R[x]);
-          U[x] = act[x] ? v : U[x];
-        }
-      }
+      stage_update(as[s], bs[s], dt, s == 0);
     }
     if (m_settings.projection == Projection::final_stage && s + 1 < stages) {
       // Intermediate stage: the last pressure's gradient stands in for the

@@ -114,8 +114,11 @@ class FlowSolver {
 
  private:
   struct Mirror { std::size_t dst, src; double sign; };
-  template <int C, bool kSolid> void momentum_component();
-  void momentum_rhs();
+  // One RK stage of every component: u_new = a u0 + b (u + dt R(u)) on the
+  // active faces, written to m_unew, then the buffers rotate (m_u holds the
+  // new stage; after the first stage m_u0 holds the step's start value).
+  template <int C, bool kSolid> void momentum_component(double ka, double kb, double dt, bool first_stage);
+  void stage_update(double a, double b, double dt, bool first_stage);
   void apply_boundary(int axis);
   void outflow_faces();
   void correct(double dte);
@@ -128,9 +131,10 @@ class FlowSolver {
   FlowBoundaries m_bc;
   FlowSettings m_settings;
   PhaseTimer* m_timer;
-  std::array<Field3, 3> m_u, m_u0, m_rhs, m_f;
+  std::array<Field3, 3> m_u, m_u0, m_unew, m_f;
   // Row and plane buffers of the fused flux sweep (momentum_component).
   std::vector<double> m_row_x, m_row_y0, m_row_y1, m_row_z1, m_plane_z;
+  std::vector<double> m_width_x;  // cell widths along x (projection)
   Field3 m_p, m_div;
   std::array<std::vector<unsigned char>, 3> m_active;
   std::vector<unsigned char> m_near_solid;  // per location (Field3 layout)

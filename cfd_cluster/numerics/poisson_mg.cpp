@@ -221,17 +221,24 @@ void MultigridPoisson::fill_ghosts(Level& L, Field3& f) {
       const double sign = m_bc[du][static_cast<std::size_t>(s)] == PressureBc::dirichlet ? -1.0 : 1.0;
       const int gi = s == 0 ? -1 : L.n[du];
       const int ii = s == 0 ? 0 : L.n[du] - 1;
-      int lo[3], hi[3];
-      for (int e = 0; e < 3; ++e) { lo[e] = -kG; hi[e] = L.n[static_cast<std::size_t>(e)] + kG - 1; }
-      lo[d] = hi[d] = 0;
-      for (int k = lo[2]; k <= hi[2]; ++k)
-        for (int j = lo[1]; j <= hi[1]; ++j)
-          for (int i = lo[0]; i <= hi[0]; ++i) {
-            int g[3] = {i, j, k}, in[3] = {i, j, k};
-            g[d] = gi;
-            in[d] = ii;
-            f(g[0], g[1], g[2]) = sign * f(in[0], in[1], in[2]);
+      // Ghost layer = sign x the adjacent owned layer, over the whole plane
+      // (ghosts of the other axes included); rows along x where the plane
+      // contains x.
+      if (d == 0) {
+        for (int k = -kG; k <= L.n[2] + kG - 1; ++k)
+          for (int j = -kG; j <= L.n[1] + kG - 1; ++j) {
+            double* row = f.data() + f.index(0, j, k);
+            row[gi] = sign * row[ii];
           }
+      } else {
+        const int other = d == 1 ? 2 : 1;
+        const int len = L.n[0] + 2 * kG;
+        for (int b = -kG; b <= L.n[static_cast<std::size_t>(other)] + kG - 1; ++b) {
+          double* dst = f.data() + (d == 1 ? f.index(-kG, gi, b) : f.index(-kG, b, gi));
+          const double* src = f.data() + (d == 1 ? f.index(-kG, ii, b) : f.index(-kG, b, ii));
+          for (int i = 0; i < len; ++i) dst[i] = sign * src[i];
+        }
+      }
     }
   }
 }
@@ -321,17 +328,51 @@ void MultigridPoisson::smooth_impl(Level& L, int sweeps) {
   }
 }
 
-void MultigridPoisson::residual(Level& L) const {
-  apply_level(L, L.p, L.res);
+double MultigridPoisson::residual(Level& L) const {
+  return L.separable ? residual_impl<true>(L) : residual_impl<false>(L);
+}
+
+// res = r - A p on fluid cells, 0 in solid cells, in one pass; returns the
+// local sum of res^2 (the fluid 2-norm squared, since solid cells hold 0).
+template <bool kSep>
+double MultigridPoisson::residual_impl(Level& L) {
   const auto& n = L.n;
+  const Field3& p = L.p;
+  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
+  const double* P = p.data();
+  const double* cx = L.coef[0].data();
+  const double* cy = L.coef[1].data();
+  const double* cz = L.coef[2].data();
+  const double* D = L.diag.data();
+  const double* iD = L.inv_diag.data();
+  const double* R = L.r.data();
+  double* O = L.res.data();
+  const double* wx = L.w[0].data() + 1;
+  const double* gx = L.gi[0].data() + 1;
+  double sum = 0.0;
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j) {
-      const std::size_t b = L.p.index(0, j, k);
-      double* res = L.res.data() + b;
-      const double* r = L.r.data() + b;
-      const double* iD = L.inv_diag.data() + b;
-      for (int i = 0; i < n[0]; ++i) res[i] = iD[i] != 0.0 ? r[i] - res[i] : 0.0;
+      const std::size_t b = p.index(0, j, k);
+      const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
+      const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
+      const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
+      const double ayz = wy * wz;
+      for (int i = 0; i < n[0]; ++i) {
+        const std::size_t c = b + static_cast<std::size_t>(i);
+        double ap;
+        if constexpr (kSep) {
+          ap = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
+               wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz])) - D[c] * P[c];
+        } else {
+          ap = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
+               cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
+        }
+        const double v = iD[c] != 0.0 ? R[c] - ap : 0.0;
+        O[c] = v;
+        sum += v * v;
+      }
     }
+  return sum;
 }
 
 double MultigridPoisson::fluid_norm(const Level& L, const Field3& f) const {
@@ -499,8 +540,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
     L.p.fill(0.0);
   } else {
     for (;;) {
-      residual(L);
-      out.rel_residual = fluid_norm(L, L.res) / bnorm;
+      out.rel_residual = std::sqrt(m_comm.sum(residual(L))) / bnorm;
       if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
       vcycle(0);
       ++out.cycles;

@@ -89,7 +89,9 @@ class MultigridPoisson {
 
   void build_coefficients(Level& L);
   void smooth(Level& L, int sweeps);
-  void residual(Level& L) const;
+  // Returns this rank's sum of squared residuals.
+  double residual(Level& L) const;
+  template <bool kSep> static double residual_impl(Level& L);
   void vcycle(int l);
   void coarse_solve(Level& L);
   void fill_ghosts(Level& L, Field3& f);
