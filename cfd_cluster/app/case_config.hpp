@@ -1,5 +1,5 @@
 #pragma once
-// The CFD part of a scenario file (docs/scenario-cfd.md): grid, numerics,
+// The CFD part of a scenario file (docs/cfd.md, 'Scenario keys'): grid, numerics,
 // boundaries, geometry, prescribed sources, output. Every key is read with
 // its unit and range; sections owned by the flight side are marked used and
 // left to it; unknown keys are errors (config::Table::finish).

@@ -290,7 +290,7 @@ inline void flux_row(const double* Q, const double* A, const unsigned char* near
 // (x: the row; y: the previous row; z: the previous plane), so no flux field
 // goes through memory; every interface flux is computed once.
 template <int C, bool kSolid>
-void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_stage) {
+void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_stage, double pressure_dt) {
   const auto cu = static_cast<std::size_t>(C);
   const Field3& uc = m_u[cu];
   const double* Q = uc.data();
@@ -348,6 +348,12 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
       const double ihy = ih1[static_cast<std::size_t>(j + g)], ihz = ih2[static_cast<std::size_t>(k + g)];
       const double w = inv_rho * ihy * ihz;
       const double* ihx = ih0.data() + g;
+      // Pressure-gradient term of an intermediate stage (final-stage
+      // projection): - pressure_dt (p_c - p_c-1) / centre distance.
+      const double* Pr = m_p.data() + m_p.index(0, j, k);
+      const double* Pm = Pr - m_p.stride(C);
+      const double* igx = m_inv_dxc[0].data() + g;
+      const double igc = C == 1 ? m_inv_dxc[1][static_cast<std::size_t>(j + g)] : C == 2 ? m_inv_dxc[2][static_cast<std::size_t>(k + g)] : 0.0;
       for (int i = lo[0]; i <= hi[0]; ++i) {
         const std::size_t x = b + static_cast<std::size_t>(i);
         double r = Fsrc[x] * w * ihx[i];
@@ -355,7 +361,8 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
         r -= (fy1[i] - fy0[i]) * ihy;
         r -= (fz1[i] - fzl[i]) * ihz;
         // The RK stage update, inactive faces unchanged.
-        const double v = ka * U0[x] + kb * (Q[x] + dt * r);
+        double v = ka * U0[x] + kb * (Q[x] + dt * r);
+        if (pressure_dt != 0.0) v -= pressure_dt * (Pr[i] - Pm[i]) * (C == 0 ? igx[i] : igc);
         Unew[x] = act[x] ? v : Q[x];
         fzl[i] = fz1[i];
       }
@@ -364,15 +371,15 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
   }
 }
 
-void FlowSolver::stage_update(double a, double b, double dt, bool first_stage) {
+void FlowSolver::stage_update(double a, double b, double dt, bool first_stage, double pressure_dt) {
   if (m_has_solid) {
-    momentum_component<0, true>(a, b, dt, first_stage);
-    momentum_component<1, true>(a, b, dt, first_stage);
-    momentum_component<2, true>(a, b, dt, first_stage);
+    momentum_component<0, true>(a, b, dt, first_stage, pressure_dt);
+    momentum_component<1, true>(a, b, dt, first_stage, pressure_dt);
+    momentum_component<2, true>(a, b, dt, first_stage, pressure_dt);
   } else {
-    momentum_component<0, false>(a, b, dt, first_stage);
-    momentum_component<1, false>(a, b, dt, first_stage);
-    momentum_component<2, false>(a, b, dt, first_stage);
+    momentum_component<0, false>(a, b, dt, first_stage, pressure_dt);
+    momentum_component<1, false>(a, b, dt, first_stage, pressure_dt);
+    momentum_component<2, false>(a, b, dt, first_stage, pressure_dt);
   }
   // Domain-boundary normal faces are outside the update range: carry them
   // over (the boundary fill and the outflow condition rewrite them anyway).
@@ -542,15 +549,15 @@ StepReport FlowSolver::step(double dt) {
       // Stage 0 starts from the state the previous step (or the set-up)
       // left with its ghosts filled.
       if (s > 0) fill_velocity_ghosts();
-      stage_update(as[s], bs[s], dt, s == 0);
-    }
-    if (m_settings.projection == Projection::final_stage && s + 1 < stages) {
-      // Intermediate stage: the last pressure's gradient stands in for the
-      // stage's own projection.
-      ScopedPhase phase(m_timer, Phase::poisson);
-      outflow_faces();
-      correct(bs[s] * dt);
-      continue;
+      // Intermediate stage of the final-stage scheme: the last pressure's
+      // gradient (applied in the sweep) stands in for the stage's own
+      // projection; outflow faces then take the corrected interior value.
+      const bool intermediate = m_settings.projection == Projection::final_stage && s + 1 < stages;
+      stage_update(as[s], bs[s], dt, s == 0, intermediate ? bs[s] * dt : 0.0);
+      if (intermediate) {
+        outflow_faces();
+        continue;
+      }
     }
     const StepReport r = project(bs[s] * dt);
     rep.poisson_cycles += r.poisson_cycles;

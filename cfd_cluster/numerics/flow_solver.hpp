@@ -114,11 +114,12 @@ class FlowSolver {
 
  private:
   struct Mirror { std::size_t dst, src; double sign; };
-  // One RK stage of every component: u_new = a u0 + b (u + dt R(u)) on the
-  // active faces, written to m_unew, then the buffers rotate (m_u holds the
+  // One RK stage of every component: u_new = a u0 + b (u + dt R(u))
+  // - pressure_dt grad p on the active faces, written to m_unew, then the buffers rotate (m_u holds the
   // new stage; after the first stage m_u0 holds the step's start value).
-  template <int C, bool kSolid> void momentum_component(double ka, double kb, double dt, bool first_stage);
-  void stage_update(double a, double b, double dt, bool first_stage);
+  template <int C, bool kSolid>
+  void momentum_component(double ka, double kb, double dt, bool first_stage, double pressure_dt);
+  void stage_update(double a, double b, double dt, bool first_stage, double pressure_dt);
   void apply_boundary(int axis);
   void outflow_faces();
   void correct(double dte);

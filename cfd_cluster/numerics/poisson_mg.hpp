@@ -10,7 +10,8 @@
 //   operator is what the projection's gradient and divergence compose to, so
 //   the projected field is discretely divergence-free to the solver tolerance.
 //
-// Cycle: V(pre, post) with red-black Gauss-Seidel (colour by global index
+// Cycle: V(pre, post), default V(1, 2) (measured fastest to 1e-3 on the
+// benchmark grid among V(1,1), V(1,2), V(2,1), V(2,2)), with red-black Gauss-Seidel (colour by global index
 // parity, so the sweep is independent of the decomposition), summed
 // restriction, trilinear (index-space) prolongation, coarse operators
 // rediscretised from summed open areas (each coarse level keeps the stretched
@@ -32,7 +33,7 @@ namespace pilcfd::cfd {
 enum class PressureBc { neumann, dirichlet, periodic };
 
 struct MgSettings {
-  int pre_sweeps = 2;
+  int pre_sweeps = 1;
   int post_sweeps = 2;
   int max_levels = 16;
   int coarse_max_iterations = 400;
