@@ -193,7 +193,9 @@ def main():
     fig, ax = plt.subplots(figsize=(6, 4.2))
     ax.plot(zz, [hayden(z) for z in zz], "k-", label="Hayden (clamped at 1)")
     ax.plot(zz, [cheeseman_bennett_power(z) for z in zz], "k--", label="Cheeseman-Bennett")
-    ax.plot(zr, ratio, "o-", color="tab:red", label="pilcfd, uniform disk, 4 ft grid")
+    ratio_vh = np.array([results[f"ige_{z}"]["disk_mean_velocity_mps"] / vh for z in IGE_HEIGHTS])
+    ax.plot(zr, ratio, "o-", color="tab:red", label="pilcfd, v_IGE / v_OGE (CFD reference)")
+    ax.plot(zr, ratio_vh, "s--", color="tab:blue", label="pilcfd, v_IGE / v_h (momentum theory)")
     ax.set_xlabel("rotor height above ground z/R")
     ax.set_ylabel("P_IGE / P_OGE at constant thrust")
     ax.grid(alpha=0.3)
@@ -256,10 +258,10 @@ def main():
       "requested and the effective height, and the comparison uses the effective one. At constant thrust the "
       "induced power is T times the mean disk inflow, so P_IGE / P_OGE = v_IGE / v_OGE.")
     w("")
-    w("| z/R requested | z/R effective | v_disk (m/s) | P_IGE/P_OGE pilcfd | Cheeseman-Bennett | Hayden |")
-    w("|---|---|---|---|---|---|")
-    for z, ze, r in zip(IGE_HEIGHTS, zr, ratio):
-        w(f"| {z} | {ze:.3f} | {results[f'ige_{z}']['disk_mean_velocity_mps']:.3f} | {r:.3f} | "
+    w("| z/R requested | z/R effective | v_disk (m/s) | P_IGE/P_OGE pilcfd (v_IGE / v_OGE) | v_IGE / v_h | Cheeseman-Bennett | Hayden |")
+    w("|---|---|---|---|---|---|---|")
+    for z, ze, r, rv in zip(IGE_HEIGHTS, zr, ratio, ratio_vh):
+        w(f"| {z} | {ze:.3f} | {results[f'ige_{z}']['disk_mean_velocity_mps']:.3f} | {r:.3f} | {rv:.3f} | "
           f"{cheeseman_bennett_power(ze):.3f} | {hayden(ze):.3f} |")
     w("")
     cb = np.array([cheeseman_bennett_power(z) for z in zr])
@@ -281,6 +283,11 @@ def main():
           "the likely cause: its wake has no ground to stop it and is still developing over the averaging window, "
           "while with a ground the wake settles into a wall jet sooner.")
     w("")
+    w(f"Normalised by momentum theory instead (v_IGE / v_h, the OGE inflow the references assume), pilcfd gives "
+      f"{ratio_vh[low]:.3f} at z/R = {zr[low]:.2f} and {ratio_vh[int(np.argmax(zr))]:.3f} at z/R = {np.max(zr):.2f}; "
+      f"mean difference {np.mean(ratio_vh - cb):+.3f} from Cheeseman-Bennett and {np.mean(ratio_vh - hy):+.3f} from Hayden "
+      f"(largest {np.max(np.abs(ratio_vh - cb)):.3f} and {np.max(np.abs(ratio_vh - hy)):.3f}).")
+    w("")
     w("Cheeseman-Bennett here is 1 - (R/4z)^2 (its constant-power thrust ratio 1/(1 - (R/4z)^2) restated at "
       "constant thrust); Hayden is 1 / (0.9926 + 0.0379 (2R/z)^2), clamped to 1.")
     w("")
@@ -294,8 +301,9 @@ def main():
       f"{bfs['dt_s']} s ({bfs['sim_time_s']:.0f} s), mean from t = {bfs['average_from_s']} s "
       f"({bfs['probe_lines'][0]['samples']} samples).")
     w("")
+    where = ("inside" if 6.0 <= xr <= 8.0 else "shorter than" if xr < 6.0 else "longer than") if not math.isnan(xr) else "not found:"
     w(f"Reattachment length (first zero crossing of the time-mean u in the first cell above the floor, "
-      f"centre line): **x_r = {xr:.2f} h**. Published range for the turbulent step: about 6-8 h "
+      f"centre line): **x_r = {xr:.2f} h**, {where} the published range. Published range for the turbulent step: about 6-8 h "
       "(Driver & Seegmiller 1985: 6.26 h; Le, Moin & Kim 1997 DNS: 6.28 h; experiments 5-8 h depending on "
       "expansion ratio and inflow boundary layer). This case has a uniform inflow without a boundary layer, "
       "a coarse grid and a first-order wall treatment, so it is a plausibility check, not a match.")
