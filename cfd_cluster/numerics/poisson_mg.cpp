@@ -244,12 +244,15 @@ void MultigridPoisson::fill_ghosts(Level& L, Field3& f) {
 }
 
 void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out) {
-  if (L.separable) apply_impl<true>(L, p, out);
-  else apply_impl<false>(L, p, out);
+  if (L.separable) apply_impl<true, false>(L, p, out);
+  else apply_impl<false, false>(L, p, out);
 }
 
-template <bool kSep>
-void MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) {
+// out = A p on owned cells; with kResidual, out = r - A p on fluid cells (0 in
+// solid cells) and the return value is the local sum of out^2 (the fluid
+// 2-norm squared, since solid cells hold 0).
+template <bool kSep, bool kResidual>
+double MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) {
   const auto& n = L.n;
   const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
   const double* P = p.data();
@@ -257,9 +260,12 @@ void MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) 
   const double* cy = L.coef[1].data();
   const double* cz = L.coef[2].data();
   const double* D = L.diag.data();
+  const double* iD = L.inv_diag.data();
+  const double* R = L.r.data();
   double* O = out.data();
   const double* wx = L.w[0].data() + 1;
   const double* gx = L.gi[0].data() + 1;
+  double sum = 0.0;
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j) {
       const std::size_t b = p.index(0, j, k);
@@ -269,15 +275,24 @@ void MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) 
       const double ayz = wy * wz;
       for (int i = 0; i < n[0]; ++i) {
         const std::size_t c = b + static_cast<std::size_t>(i);
+        double ap;
         if constexpr (kSep) {
-          O[c] = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
-                 wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz])) - D[c] * P[c];
+          ap = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
+               wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz])) - D[c] * P[c];
         } else {
-          O[c] = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
-                 cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
+          ap = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
+               cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
+        }
+        if constexpr (kResidual) {
+          const double v = iD[c] != 0.0 ? R[c] - ap : 0.0;
+          O[c] = v;
+          sum += v * v;
+        } else {
+          O[c] = ap;
         }
       }
     }
+  return sum;
 }
 
 void MultigridPoisson::apply(const Field3& p, Field3& out) const { apply_level(m_levels[0], p, out); }
@@ -329,50 +344,7 @@ void MultigridPoisson::smooth_impl(Level& L, int sweeps) {
 }
 
 double MultigridPoisson::residual(Level& L) const {
-  return L.separable ? residual_impl<true>(L) : residual_impl<false>(L);
-}
-
-// res = r - A p on fluid cells, 0 in solid cells, in one pass; returns the
-// local sum of res^2 (the fluid 2-norm squared, since solid cells hold 0).
-template <bool kSep>
-double MultigridPoisson::residual_impl(Level& L) {
-  const auto& n = L.n;
-  const Field3& p = L.p;
-  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
-  const double* P = p.data();
-  const double* cx = L.coef[0].data();
-  const double* cy = L.coef[1].data();
-  const double* cz = L.coef[2].data();
-  const double* D = L.diag.data();
-  const double* iD = L.inv_diag.data();
-  const double* R = L.r.data();
-  double* O = L.res.data();
-  const double* wx = L.w[0].data() + 1;
-  const double* gx = L.gi[0].data() + 1;
-  double sum = 0.0;
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j) {
-      const std::size_t b = p.index(0, j, k);
-      const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
-      const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
-      const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
-      const double ayz = wy * wz;
-      for (int i = 0; i < n[0]; ++i) {
-        const std::size_t c = b + static_cast<std::size_t>(i);
-        double ap;
-        if constexpr (kSep) {
-          ap = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
-               wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz])) - D[c] * P[c];
-        } else {
-          ap = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
-               cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
-        }
-        const double v = iD[c] != 0.0 ? R[c] - ap : 0.0;
-        O[c] = v;
-        sum += v * v;
-      }
-    }
-  return sum;
+  return L.separable ? apply_impl<true, true>(L, L.p, L.res) : apply_impl<false, true>(L, L.p, L.res);
 }
 
 double MultigridPoisson::fluid_norm(const Level& L, const Field3& f) const {

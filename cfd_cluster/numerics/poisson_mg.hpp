@@ -92,14 +92,13 @@ class MultigridPoisson {
   void smooth(Level& L, int sweeps);
   // Returns this rank's sum of squared residuals.
   double residual(Level& L) const;
-  template <bool kSep> static double residual_impl(Level& L);
   void vcycle(int l);
   void coarse_solve(Level& L);
   void fill_ghosts(Level& L, Field3& f);
   double fluid_norm(const Level& L, const Field3& f) const;
   void remove_mean(Level& L, Field3& f);
   static void apply_level(const Level& L, const Field3& p, Field3& out);
-  template <bool kSep> static void apply_impl(const Level& L, const Field3& p, Field3& out);
+  template <bool kSep, bool kResidual> static double apply_impl(const Level& L, const Field3& p, Field3& out);
   template <bool kSep> void smooth_impl(Level& L, int sweeps);
 
   BlockComm& m_comm;
