@@ -47,9 +47,9 @@ double available_memory_gb() {
 double bytes_per_cell() {
   // Velocity, its stage copy, right-hand side, forces (12 doubles),
   // pressure and divergence (2), masks and face flags (~0.6); multigrid
-  // level 0 (11 doubles) and its coarser levels (+1/7); ghost layers (~10 %
-  // at the benchmark size).
-  return 8.0 * (14.0 + 0.6 + 11.0 * 8.0 / 7.0) * 1.1;
+  // level 0 (11 doubles) and its coarser levels (+1/7), the flexible-CG
+  // vectors (6); ghost layers (~10 % at the benchmark size).
+  return 8.0 * (14.0 + 0.6 + 11.0 * 8.0 / 7.0 + 6.0) * 1.1;
 }
 
 double momentum_vh_mps(const CaseConfig& c) {
@@ -118,6 +118,7 @@ CaseConfig load_case(const std::filesystem::path& file) {
   c.flow.poisson_max_cycles = static_cast<int>(num.integer_or("poisson_max_cycles", 30, 1, 1000));
   c.flow.mg.pre_sweeps = static_cast<int>(num.integer_or("mg_pre_sweeps", 1, 1, 10));
   c.flow.mg.post_sweeps = static_cast<int>(num.integer_or("mg_post_sweeps", 2, 1, 10));
+  c.flow.mg.krylov = num.choice_or("poisson_iteration", "fcg", {"fcg", "vcycle"}) == "fcg";
   c.cfl_max = num.number_or("cfl_max", 1.0, 0.05, 1.5);
   c.cfl_substep = num.choice_or("cfl_action", "refuse", {"refuse", "substep"}) == "substep";
   c.memory_limit_gb = num.number_or("memory_limit_gb", 0.9 * available_memory_gb(), 0.01, 4096.0);

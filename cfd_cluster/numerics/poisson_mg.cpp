@@ -510,6 +510,8 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   PoissonResult out;
   if (bnorm == 0.0) {
     L.p.fill(0.0);
+  } else if (m_settings.krylov) {
+    krylov(bnorm, rel_tol, max_cycles, out);
   } else {
     for (;;) {
       out.rel_residual = std::sqrt(m_comm.sum(residual(L))) / bnorm;
@@ -517,13 +519,99 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
       vcycle(0);
       ++out.cycles;
     }
-    if (m_singular) {
-      remove_mean(L, L.p);
-      fill_ghosts(L, L.p);
-    }
+  }
+  if (m_singular && bnorm != 0.0) {
+    remove_mean(L, L.p);
+    fill_ghosts(L, L.p);
   }
   p.raw() = L.p.raw();
   return out;
+}
+
+// Flexible conjugate gradients (Polak-Ribiere beta, so the non-symmetric
+// V(1,2) cycle is a valid preconditioner) on A x = b with one V-cycle per
+// iteration. A and the cycle are both negative definite, which leaves the CG
+// coefficients unchanged. Enters with L.p = x0 (ghosts filled) and L.r = b;
+// leaves x in L.p.
+void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out) {
+  Level& L = m_levels[0];
+  Krylov& K = m_krylov;
+  if (K.x.size() != L.p.size()) {
+    for (Field3* f : {&K.x, &K.b, &K.r, &K.z, &K.d, &K.q}) *f = Field3(L.n[0], L.n[1], L.n[2], kG);
+  }
+  K.x.raw() = L.p.raw();
+  K.b.raw() = L.r.raw();
+  const auto& n = L.n;
+  auto owned = [&](auto&& fn) {
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j) {
+        const std::size_t b0 = K.x.index(0, j, k);
+        for (int i = 0; i < n[0]; ++i) fn(b0 + static_cast<std::size_t>(i));
+      }
+  };
+  auto dot = [&](const Field3& a, const Field3& c) {
+    double s = 0.0;
+    const double* A = a.data();
+    const double* C = c.data();
+    owned([&](std::size_t q) { s += A[q] * C[q]; });
+    return m_comm.sum(s);
+  };
+  // r = b - A x (the level's residual kernel: 0 in solid cells).
+  {
+    const double ss = L.separable ? apply_impl<true, true>(L, K.x, K.r) : apply_impl<false, true>(L, K.x, K.r);
+    out.rel_residual = std::sqrt(m_comm.sum(ss)) / bnorm;
+  }
+  // z = M r: one V-cycle from zero on the right-hand side r.
+  auto precondition = [&] {
+    L.r.raw() = K.r.raw();
+    L.p.fill(0.0);
+    vcycle(0);
+    if (m_singular) remove_mean(L, L.p);
+    K.z.raw() = L.p.raw();
+    ++out.cycles;
+  };
+  if (out.rel_residual > rel_tol && out.cycles < max_cycles) {
+    precondition();
+    K.d.raw() = K.z.raw();
+    double rz = dot(K.r, K.z);
+    while (true) {
+      fill_ghosts(L, K.d);
+      apply_level(L, K.d, K.q);
+      const double dq = dot(K.d, K.q);
+      if (dq == 0.0 || rz == 0.0) break;
+      const double alpha = rz / dq;
+      double* X = K.x.data();
+      double* R = K.r.data();
+      const double* D = K.d.data();
+      const double* Q = K.q.data();
+      const double* iD = L.inv_diag.data();
+      double rr = 0.0;
+      owned([&](std::size_t q) {
+        X[q] += alpha * D[q];
+        R[q] = iD[q] != 0.0 ? R[q] - alpha * Q[q] : 0.0;
+        rr += R[q] * R[q];
+      });
+      out.rel_residual = std::sqrt(m_comm.sum(rr)) / bnorm;
+      if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
+      precondition();
+      // Flexible (Polak-Ribiere) beta: (z_new, r_new - r_old) / (z_old, r_old),
+      // with r_new - r_old = -alpha q.
+      double zq = 0.0, rz_new = 0.0;
+      const double* Z = K.z.data();
+      owned([&](std::size_t q) {
+        zq += Z[q] * Q[q];
+        rz_new += Z[q] * R[q];
+      });
+      double both[2] = {zq, rz_new};
+      m_comm.sum_in_place(both);
+      const double beta = -alpha * both[0] / rz;
+      rz = both[1];
+      double* Dw = K.d.data();
+      owned([&](std::size_t q) { Dw[q] = Z[q] + beta * Dw[q]; });
+    }
+  }
+  L.p.raw() = K.x.raw();
+  fill_ghosts(L, L.p);
 }
 
 }  // namespace pilcfd::cfd

@@ -10,6 +10,11 @@
 //   operator is what the projection's gradient and divergence compose to, so
 //   the projected field is discretely divergence-free to the solver tolerance.
 //
+// Outer iteration: flexible conjugate gradients with one V-cycle as the
+// preconditioner (default), or the V-cycle as a stationary iteration. On the
+// benchmark hover at t = 10 s (wake in the stretched far field) the cycle
+// alone needed 6.2 cycles per solve to reach 1e-3, with CG around it 3.8.
+//
 // Cycle: V(pre, post), default V(1, 2) (measured fastest to 1e-3 on the
 // benchmark grid among V(1,1), V(1,2), V(2,1), V(2,2)), with red-black Gauss-Seidel (colour by global index
 // parity, so the sweep is independent of the decomposition), summed
@@ -38,6 +43,9 @@ struct MgSettings {
   int max_levels = 16;
   int coarse_max_iterations = 400;
   double coarse_rel_tol = 1e-4;
+  // Cycles as the preconditioner of flexible CG (true) or as a stationary
+  // iteration (false).
+  bool krylov = true;
 };
 
 struct PoissonResult {
@@ -93,6 +101,7 @@ class MultigridPoisson {
   // Returns this rank's sum of squared residuals.
   double residual(Level& L) const;
   void vcycle(int l);
+  void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
   void coarse_solve(Level& L);
   void fill_ghosts(Level& L, Field3& f);
   double fluid_norm(const Level& L, const Field3& f) const;
@@ -107,6 +116,10 @@ class MultigridPoisson {
   std::array<std::array<bool, 2>, 3> m_physical{};
   std::vector<Level> m_levels;
   bool m_singular = false;
+  // Flexible-CG vectors (level-0 layout): solution, right-hand side,
+  // residual, preconditioned residual, search direction, A d.
+  struct Krylov { Field3 x, b, r, z, d, q; };
+  Krylov m_krylov;
 };
 
 }  // namespace pilcfd::cfd
