@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # CFD benchmark (bench, not CI): pilcfd-cfd-solver --bench --json on
 # scenarios/bench_hover_4ft.toml (373,248 cells, dt 0.02 s) with 1 and 2 MPI
-# ranks, one after the other; prints each JSON result and a summary table.
-# The JSON files land in WORK (default build/bench/).
+# ranks, one after the other, in two states: from rest (the impulsive start,
+# t = 0-2 s) and with the wake developed (restarted from a checkpoint of
+# scenarios/cfd_hover_oge_4ft.toml at t = 10 s, made here first). Prints each
+# JSON result and a summary table; the files land in WORK (default build/bench/).
 #
-#   bash bench/cfd_bench.sh [--steps N] [--ranks "1 2"] [--solver PATH] [--work DIR] [--case TOML]
+#   bash bench/cfd_bench.sh [--steps N] [--ranks "1 2"] [--solver PATH] [--work DIR] [--case TOML] [--no-developed]
 set -euo pipefail
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,6 +15,8 @@ RANKS="1 2"
 SOLVER="build/release/cfd_cluster/pilcfd-cfd-solver"
 WORK="build/bench"
 CASE="scenarios/bench_hover_4ft.toml"
+DEVELOPED=1
+WAKE="scenarios/cfd_hover_oge_4ft.toml"
 
 die() { echo "cfd_bench.sh: error: $*" >&2; exit 1; }
 while [[ $# -gt 0 ]]; do
@@ -22,7 +26,8 @@ while [[ $# -gt 0 ]]; do
     --solver) SOLVER="${2:?}"; shift 2 ;;
     --work) WORK="${2:?}"; shift 2 ;;
     --case) CASE="${2:?}"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --no-developed) DEVELOPED=0; shift ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -33,16 +38,21 @@ cd "$REPO"
 mkdir -p "$WORK"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
-files=()
-for n in $RANKS; do
-  [[ "$n" =~ ^[1-9][0-9]*$ ]] || die "--ranks: '$n' is not a rank count"
-  out="$WORK/cfd_bench_${n}rank.json"
-  tmp="$out.tmp"
-  if ! mpiexec --allow-run-as-root --oversubscribe -n "$n" "$SOLVER" --case "$CASE" --bench --json --steps "$STEPS" \
-      >"$tmp" 2>"$WORK/cfd_bench_${n}rank.log"; then
-    tail -20 "$WORK/cfd_bench_${n}rank.log" >&2
+# A copy of a scenario that works from WORK: the grid node file made absolute,
+# output to DIR, plus extra [cfd.output] lines.
+scenario_copy() {  # src dst dir extra-lines
+  sed -e "s|\"\.\./data/|\"$REPO/data/|" -e "s|^dir = .*|dir = \"$3\"\n$4|" "$1" >"$2"
+}
+
+# One benchmark run: ranks, scenario, output JSON.
+bench_run() {
+  local n="$1" case="$2" out="$3"
+  local tmp="$out.tmp" log="${out%.json}.log"
+  if ! mpiexec --allow-run-as-root --oversubscribe -n "$n" "$SOLVER" --case "$case" --bench --json --steps "$STEPS" \
+      >"$tmp" 2>"$log"; then
+    tail -20 "$log" >&2
     rm -f "$tmp"
-    die "the solver failed on $n rank(s)"
+    die "the solver failed on $n rank(s) ($case)"
   fi
   # The JSON is everything from the first '{' (MPI may print before it).
   /usr/bin/python3 -c 'import json,sys; t=open(sys.argv[1]).read(); json.dump(json.loads(t[t.index("{"):]), open(sys.argv[2], "w"), indent=1)' "$tmp" "$out"
@@ -50,16 +60,36 @@ for n in $RANKS; do
   cat "$out"
   echo
   files+=("$out")
+}
+
+files=()
+for n in $RANKS; do
+  [[ "$n" =~ ^[1-9][0-9]*$ ]] || die "--ranks: '$n' is not a rank count"
+  bench_run "$n" "$CASE" "$WORK/cfd_bench_${n}rank.json"
+  if [[ "$DEVELOPED" == 1 ]]; then
+    dev="$(cd "$WORK" && pwd)/developed_${n}rank"
+    rm -rf "$dev"
+    scenario_copy "$WAKE" "$WORK/wake_${n}rank.toml" "$dev" "checkpoint_every_steps = 500"
+    echo "cfd_bench.sh: developing the wake on $n rank(s) ($WAKE, 10 s) ..." >&2
+    mpiexec --allow-run-as-root --oversubscribe -n "$n" "$SOLVER" --case "$WORK/wake_${n}rank.toml" \
+      >"$WORK/wake_${n}rank.log" 2>&1 || { tail -20 "$WORK/wake_${n}rank.log" >&2; die "developing the wake failed"; }
+    [[ -f "$dev/checkpoint/manifest" ]] || die "no checkpoint in $dev/checkpoint"
+    scenario_copy "$CASE" "$WORK/bench_developed_${n}rank.toml" "$dev/bench" "restart_from = \"$dev/checkpoint\""
+    bench_run "$n" "$WORK/bench_developed_${n}rank.toml" "$WORK/cfd_bench_developed_${n}rank.json"
+  fi
 done
 
 /usr/bin/python3 - "${files[@]}" <<'EOF'
 import json, sys
 rows = [json.load(open(f)) for f in sys.argv[1:]]
-print("ranks  cells    dt_s  s/step p50  s/step p95  cell-updates/s  RTF    conv  poisson  halo  sources  sampling  RSS MB")
+print("state      t (s)    ranks  cells    dt_s  s/step p50  s/step p95  cell-updates/s  RTF    conv  poisson  halo  sources  sampling  RSS MB  MG cycles")
 for j in rows:
     s = j["share"]
-    print(f"{j['ranks']:>5}  {j['cells']:>7}  {j['dt_s']:.2f}  {j['wall_s_per_step_p50']:>10.4f}  {j['wall_s_per_step_p95']:>10.4f}"
+    t1 = j["sim_time_s"]
+    t0 = t1 - j["dt_s"] * j["steps"]
+    state = "from rest" if t0 < 1e-9 else "developed"
+    print(f"{state:<9}  {t0:>4.1f}-{t1:<5.1f}  {j['ranks']:>5}  {j['cells']:>7}  {j['dt_s']:.2f}  {j['wall_s_per_step_p50']:>10.4f}  {j['wall_s_per_step_p95']:>10.4f}"
           f"  {j['cell_updates_per_s']:>14.3e}  {j['real_time_factor']:.3f}  {s['convection']:.2f}  {s['poisson']:>7.2f}"
-          f"  {s['halo']:.2f}  {s['sources']:>7.3f}  {s['sampling']:>8.3f}  {j['peak_rss_mb']:>6.0f}")
+          f"  {s['halo']:.2f}  {s['sources']:>7.3f}  {s['sampling']:>8.3f}  {j['peak_rss_mb']:>6.0f}  {j['poisson_cycles_per_step']:>9.2f}")
 print("(shares: fraction of the timed wall time per phase; halo time is spent inside the convection and Poisson phases)")
 EOF

@@ -17,7 +17,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // p = cos(pi x) sin(pi y) sin(pi z) on [0,1]^3: Neumann in x, Dirichlet
 // (p = 0) in y and z. Returns the max error of the discrete solution.
-double manufactured_error(int n, int* cycles) {
+double manufactured_error(int n, int* cycles, bool krylov) {
   const auto fx = t::smooth_stretched_faces(0, 1, n, 0.4);
   const auto fy = t::smooth_stretched_faces(0, 1, n, -0.3);
   const auto fz = t::uniform_faces(0, 1, n);
@@ -28,7 +28,9 @@ double manufactured_error(int n, int* cycles) {
   bc[0] = {PressureBc::neumann, PressureBc::neumann};
   bc[1] = {PressureBc::dirichlet, PressureBc::dirichlet};
   bc[2] = {PressureBc::dirichlet, PressureBc::dirichlet};
-  MultigridPoisson mg(b, mask, bc, comm);
+  MgSettings ms;
+  ms.krylov = krylov;
+  MultigridPoisson mg(b, mask, bc, comm, ms);
   Field3 p(n, n, n, 1), rhs(n, n, n, 1);
   const auto& a = b.axis;
   for (int k = 0; k < n; ++k)
@@ -61,17 +63,25 @@ double manufactured_error(int n, int* cycles) {
 
 }  // namespace
 
+// Both outer iterations: flexible CG around the V-cycle (default) and the
+// V-cycle alone; CG never needs more cycles.
 TEST(PoissonMultigrid, SecondOrderOnStretchedGrid) {
-  int c16 = 0, c32 = 0;
-  const double e16 = manufactured_error(16, &c16);
-  const double e32 = manufactured_error(32, &c32);
-  const double order = std::log2(e16 / e32);
-  std::printf("manufactured: err16 %.3e err32 %.3e order %.2f cycles %d %d\n", e16, e32, order, c16, c32);
-  EXPECT_GT(order, 1.8);
-  EXPECT_LT(e32, 5e-3);
-  // Multigrid: cycle count does not grow with the grid.
-  EXPECT_LE(c32, c16 + 3);
-  EXPECT_LE(c32, 25);
+  int cycles32[2] = {0, 0};
+  for (const bool krylov : {true, false}) {
+    int c16 = 0, c32 = 0;
+    const double e16 = manufactured_error(16, &c16, krylov);
+    const double e32 = manufactured_error(32, &c32, krylov);
+    const double order = std::log2(e16 / e32);
+    std::printf("manufactured (%s): err16 %.3e err32 %.3e order %.2f cycles %d %d\n", krylov ? "fcg" : "vcycle", e16, e32,
+                order, c16, c32);
+    EXPECT_GT(order, 1.8);
+    EXPECT_LT(e32, 5e-3);
+    // Multigrid: cycle count does not grow with the grid.
+    EXPECT_LE(c32, c16 + 3);
+    EXPECT_LE(c32, 25);
+    cycles32[krylov ? 0 : 1] = c32;
+  }
+  EXPECT_LE(cycles32[0], cycles32[1]);
 }
 
 TEST(PoissonMultigrid, SingularNeumannWithBlockedCellsConverges) {
@@ -84,13 +94,17 @@ TEST(PoissonMultigrid, SingularNeumannWithBlockedCellsConverges) {
   SerialComm comm;
   std::array<std::array<PressureBc, 2>, 3> bc{};
   for (auto& s : bc) s = {PressureBc::neumann, PressureBc::neumann};
-  MultigridPoisson mg(b, mask, bc, comm);
-  EXPECT_TRUE(mg.singular());
-  Field3 p(n, n, n, 1), rhs(n, n, n, 1), ap(n, n, n, 1);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) rhs(i, j, k) = mask(i, j, k) == kFluid ? std::sin(1.0 * i + 2.0 * j) + 0.1 * k : 0.0;
-  const auto r = mg.solve(p, rhs, 1e-10, 60);
-  EXPECT_LE(r.rel_residual, 1e-10);
-  EXPECT_LE(r.cycles, 40);
+  for (const bool krylov : {true, false}) {
+    MgSettings ms;
+    ms.krylov = krylov;
+    MultigridPoisson mg(b, mask, bc, comm, ms);
+    EXPECT_TRUE(mg.singular());
+    Field3 p(n, n, n, 1), rhs(n, n, n, 1);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) rhs(i, j, k) = mask(i, j, k) == kFluid ? std::sin(1.0 * i + 2.0 * j) + 0.1 * k : 0.0;
+    const auto r = mg.solve(p, rhs, 1e-10, 60);
+    EXPECT_LE(r.rel_residual, 1e-10) << (krylov ? "fcg" : "vcycle");
+    EXPECT_LE(r.cycles, 40) << (krylov ? "fcg" : "vcycle");
+  }
 }
