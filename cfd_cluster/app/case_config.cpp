@@ -48,8 +48,8 @@ double bytes_per_cell() {
   // Velocity, its stage copy, right-hand side, forces (12 doubles),
   // pressure and divergence (2), masks and face flags (~0.6); multigrid
   // level 0 (11 doubles) and its coarser levels (+1/7), the flexible-CG
-  // vectors (6); ghost layers (~10 % at the benchmark size).
-  return 8.0 * (14.0 + 0.6 + 11.0 * 8.0 / 7.0 + 6.0) * 1.1;
+  // vectors (5); ghost layers (~10 % at the benchmark size).
+  return 8.0 * (14.0 + 0.6 + 11.0 * 8.0 / 7.0 + 5.0) * 1.1;
 }
 
 double momentum_vh_mps(const CaseConfig& c) {

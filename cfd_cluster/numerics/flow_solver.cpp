@@ -81,6 +81,9 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
     idxc.back() = idxc[a.dx.size() - 1];
   }
 
+  m_width_x.resize(static_cast<std::size_t>(nx));
+  for (int i = 0; i < nx; ++i) m_width_x[static_cast<std::size_t>(i)] = m_block.axis[0].width(i);
+
   // Active faces: in the update range and open (both cells fluid).
   for (int c = 0; c < 3; ++c) {
     auto& act = m_active[static_cast<std::size_t>(c)];
@@ -382,7 +385,8 @@ void FlowSolver::stage_update(double a, double b, double dt, bool first_stage, d
     momentum_component<2, false>(a, b, dt, first_stage, pressure_dt);
   }
   // Domain-boundary normal faces are outside the update range: carry them
-  // over (the boundary fill and the outflow condition rewrite them anyway).
+  // over, since the projection's divergence reads them before the next
+  // boundary fill rewrites them.
   for (int d = 0; d < 3; ++d) {
     const auto du = static_cast<std::size_t>(d);
     const Field3& from = m_u[du];
@@ -489,8 +493,6 @@ StepReport FlowSolver::project(double dte) {
   const Field3& v = m_u[1];
   const Field3& w = m_u[2];
   const double inv_dt = 1.0 / dte;
-  m_width_x.resize(static_cast<std::size_t>(nx));
-  for (int i = 0; i < nx; ++i) m_width_x[static_cast<std::size_t>(i)] = ax[0].width(i);
   const double* wx = m_width_x.data();
   const std::ptrdiff_t sy = u.stride(1), sz = u.stride(2);
   for (int k = 0; k < nz; ++k)

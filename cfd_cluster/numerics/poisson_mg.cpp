@@ -343,8 +343,8 @@ void MultigridPoisson::smooth_impl(Level& L, int sweeps) {
   }
 }
 
-double MultigridPoisson::residual(Level& L) const {
-  return L.separable ? apply_impl<true, true>(L, L.p, L.res) : apply_impl<false, true>(L, L.p, L.res);
+double MultigridPoisson::residual(const Level& L, const Field3& p, Field3& out) {
+  return L.separable ? apply_impl<true, true>(L, p, out) : apply_impl<false, true>(L, p, out);
 }
 
 double MultigridPoisson::fluid_norm(const Level& L, const Field3& f) const {
@@ -443,7 +443,7 @@ void MultigridPoisson::vcycle(int l) {
     return;
   }
   smooth(L, m_settings.pre_sweeps);
-  residual(L);
+  residual(L, L.p, L.res);
   Level& C = m_levels[static_cast<std::size_t>(l + 1)];
   const int fx = C.coarsened[0] ? 2 : 1, fy = C.coarsened[1] ? 2 : 1, fz = C.coarsened[2] ? 2 : 1;
   // Summed restriction, row by row.
@@ -514,7 +514,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
     krylov(bnorm, rel_tol, max_cycles, out);
   } else {
     for (;;) {
-      out.rel_residual = std::sqrt(m_comm.sum(residual(L))) / bnorm;
+      out.rel_residual = std::sqrt(m_comm.sum(residual(L, L.p, L.res))) / bnorm;
       if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
       vcycle(0);
       ++out.cycles;
@@ -537,10 +537,9 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
   Level& L = m_levels[0];
   Krylov& K = m_krylov;
   if (K.x.size() != L.p.size()) {
-    for (Field3* f : {&K.x, &K.b, &K.r, &K.z, &K.d, &K.q}) *f = Field3(L.n[0], L.n[1], L.n[2], kG);
+    for (Field3* f : {&K.x, &K.r, &K.z, &K.d, &K.q}) *f = Field3(L.n[0], L.n[1], L.n[2], kG);
   }
   K.x.raw() = L.p.raw();
-  K.b.raw() = L.r.raw();
   const auto& n = L.n;
   auto owned = [&](auto&& fn) {
     for (int k = 0; k < n[2]; ++k)
@@ -556,11 +555,8 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
     owned([&](std::size_t q) { s += A[q] * C[q]; });
     return m_comm.sum(s);
   };
-  // r = b - A x (the level's residual kernel: 0 in solid cells).
-  {
-    const double ss = L.separable ? apply_impl<true, true>(L, K.x, K.r) : apply_impl<false, true>(L, K.x, K.r);
-    out.rel_residual = std::sqrt(m_comm.sum(ss)) / bnorm;
-  }
+  // r = b - A x (L.r holds b until the first preconditioning; 0 in solid cells).
+  out.rel_residual = std::sqrt(m_comm.sum(residual(L, K.x, K.r))) / bnorm;
   // z = M r: one V-cycle from zero on the right-hand side r.
   auto precondition = [&] {
     L.r.raw() = K.r.raw();

@@ -98,8 +98,9 @@ class MultigridPoisson {
 
   void build_coefficients(Level& L);
   void smooth(Level& L, int sweeps);
-  // Returns this rank's sum of squared residuals.
-  double residual(Level& L) const;
+  // out = L.r - A p on fluid cells (0 in solid cells); returns this rank's
+  // sum of out^2.
+  static double residual(const Level& L, const Field3& p, Field3& out);
   void vcycle(int l);
   void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
   void coarse_solve(Level& L);
@@ -116,9 +117,9 @@ class MultigridPoisson {
   std::array<std::array<bool, 2>, 3> m_physical{};
   std::vector<Level> m_levels;
   bool m_singular = false;
-  // Flexible-CG vectors (level-0 layout): solution, right-hand side,
-  // residual, preconditioned residual, search direction, A d.
-  struct Krylov { Field3 x, b, r, z, d, q; };
+  // Flexible-CG vectors (level-0 layout): solution, residual,
+  // preconditioned residual, search direction, A d.
+  struct Krylov { Field3 x, r, z, d, q; };
   Krylov m_krylov;
 };
 
