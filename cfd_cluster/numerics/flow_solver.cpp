@@ -268,6 +268,7 @@ template <int C, int D, bool kSolid>
 inline void flux_row(const double* Q, const double* A, const unsigned char* near, std::ptrdiff_t sC,
                      std::ptrdiff_t sD, double nu, const double* invd, std::size_t b, int i0, int i1,
                      double* out) {
+#pragma GCC ivdep
   for (int i = i0; i <= i1; ++i) {
     const std::size_t x = b + static_cast<std::size_t>(i);
     const double a = 0.5 * (A[x] + A[x - static_cast<std::size_t>(sC)]);
@@ -283,6 +284,71 @@ inline void flux_row(const double* Q, const double* A, const unsigned char* near
     const double w = D == 0 ? invd[i] : invd[0];
     out[i] = phi - nu * (q0 - qm1) * w;
   }
+}
+
+// The pointers of one row's stage update (each offset to the row start).
+struct UpdateRow {
+  const double* q;     // stage value
+  const double* u0;    // step start value (stages after the first)
+  const double* f;     // source force (N)
+  const unsigned char* act;  // active flags (with solids)
+  const double* p;     // pressure at the location's high cell (intermediate stages)
+  const double* pm;    // and at its low cell
+  const double* ihx;   // 1 / control-volume width along x
+  const double* igx;   // 1 / centre distance along x
+  const double* fx;    // x fluxes (n + 1)
+  const double* fy0;   // y fluxes, low and high side
+  const double* fy1;
+  const double* fzl;   // z fluxes, low and high side
+  const double* fz1;
+  double* out;
+};
+
+// u_new = ka u0 + kb (q + dt R) - pressure_dt grad p on the active
+// locations i0..i1 of one row (q where inactive), R the source term minus
+// the flux divergence. Branch-free, so the row vectorises. kU0: a stage
+// after the first (ka != 0); kP: an intermediate stage of the final-stage
+// projection (pressure_dt != 0); kAct: solids present (inactive faces keep
+// q; without solids every location of the update range is active). The
+// variants leave out terms that are exactly zero, so all give the same
+// result as the general formula.
+template <int C, bool kU0, bool kP, bool kAct>
+void update_row(const UpdateRow& r, int i0, int i1, double ka, double kb, double dt, double pressure_dt, double w,
+                double ihy, double ihz, double igc) {
+  const double* q = r.q;
+  const double* u0 = r.u0;
+  const double* f = r.f;
+  const unsigned char* act = r.act;
+  const double* p = r.p;
+  const double* pm = r.pm;
+  const double* ihx = r.ihx;
+  const double* igx = r.igx;
+  const double* fx = r.fx;
+  const double* fy0 = r.fy0;
+  const double* fy1 = r.fy1;
+  const double* fzl = r.fzl;
+  const double* fz1 = r.fz1;
+  double* out = r.out;
+#pragma GCC ivdep
+  for (int i = i0; i <= i1; ++i) {
+    double rhs = f[i] * w * ihx[i];
+    rhs -= (fx[i + 1] - fx[i]) * ihx[i];
+    rhs -= (fy1[i] - fy0[i]) * ihy;
+    rhs -= (fz1[i] - fzl[i]) * ihz;
+    double v = kb * (q[i] + dt * rhs);
+    if constexpr (kU0) v += ka * u0[i];
+    if constexpr (kP) v -= pressure_dt * (p[i] - pm[i]) * (C == 0 ? igx[i] : igc);
+    if constexpr (kAct) out[i] = act[i] ? v : q[i];
+    else out[i] = v;
+  }
+}
+
+using UpdateRowFn = void (*)(const UpdateRow&, int, int, double, double, double, double, double, double, double, double);
+
+template <int C, bool kAct>
+UpdateRowFn update_row_variant(bool u0, bool pressure) {
+  if (u0) return pressure ? &update_row<C, true, true, kAct> : &update_row<C, true, false, kAct>;
+  return pressure ? &update_row<C, false, true, kAct> : &update_row<C, false, false, kAct>;
 }
 
 }  // namespace
@@ -328,15 +394,18 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
   m_row_x.resize(row);
   m_row_y0.resize(row);
   m_row_y1.resize(row);
-  m_row_z1.resize(row);
-  m_plane_z.resize(row * static_cast<std::size_t>(hi[1] - lo[1] + 1));
+  m_plane_z0.resize(row * static_cast<std::size_t>(hi[1] - lo[1] + 1));
+  m_plane_z1.resize(m_plane_z0.size());
   double* fx = m_row_x.data();
   double* fy0 = m_row_y0.data();
   double* fy1 = m_row_y1.data();
-  double* fz1 = m_row_z1.data();
+  // z fluxes of the low and high side of the current plane, per row.
+  double* pz0 = m_plane_z0.data();
+  double* pz1 = m_plane_z1.data();
   for (int j = lo[1]; j <= hi[1]; ++j)
     flux_row<C, 2, kSolid>(Q, A2, near, sC, s2, nu, &id2[static_cast<std::size_t>(lo[2] + o2)], uc.index(0, j, lo[2]),
-                           lo[0], hi[0], m_plane_z.data() + row * static_cast<std::size_t>(j - lo[1]));
+                           lo[0], hi[0], pz0 + row * static_cast<std::size_t>(j - lo[1]));
+  const UpdateRowFn update = update_row_variant<C, kSolid>(!first_stage, pressure_dt != 0.0);
   for (int k = lo[2]; k <= hi[2]; ++k) {
     flux_row<C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(lo[1] + o1)], uc.index(0, lo[1], k),
                            lo[0], hi[0], fy0);
@@ -345,32 +414,22 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
       flux_row<C, 0, kSolid>(Q, A0, near, sC, 1, nu, id0.data() + o0, b, lo[0], hi[0] + 1, fx);
       flux_row<C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(j + 1 + o1)],
                              b + static_cast<std::size_t>(s1), lo[0], hi[0], fy1);
+      double* fzl = pz0 + row * static_cast<std::size_t>(j - lo[1]);
+      double* fz1 = pz1 + row * static_cast<std::size_t>(j - lo[1]);
       flux_row<C, 2, kSolid>(Q, A2, near, sC, s2, nu, &id2[static_cast<std::size_t>(k + 1 + o2)],
                              b + static_cast<std::size_t>(s2), lo[0], hi[0], fz1);
-      double* fzl = m_plane_z.data() + row * static_cast<std::size_t>(j - lo[1]);
       const double ihy = ih1[static_cast<std::size_t>(j + g)], ihz = ih2[static_cast<std::size_t>(k + g)];
       const double w = inv_rho * ihy * ihz;
-      const double* ihx = ih0.data() + g;
       // Pressure-gradient term of an intermediate stage (final-stage
       // projection): - pressure_dt (p_c - p_c-1) / centre distance.
       const double* Pr = m_p.data() + m_p.index(0, j, k);
-      const double* Pm = Pr - m_p.stride(C);
-      const double* igx = m_inv_dxc[0].data() + g;
       const double igc = C == 1 ? m_inv_dxc[1][static_cast<std::size_t>(j + g)] : C == 2 ? m_inv_dxc[2][static_cast<std::size_t>(k + g)] : 0.0;
-      for (int i = lo[0]; i <= hi[0]; ++i) {
-        const std::size_t x = b + static_cast<std::size_t>(i);
-        double r = Fsrc[x] * w * ihx[i];
-        r -= (fx[i + 1] - fx[i]) * ihx[i];
-        r -= (fy1[i] - fy0[i]) * ihy;
-        r -= (fz1[i] - fzl[i]) * ihz;
-        // The RK stage update, inactive faces unchanged.
-        double v = ka * U0[x] + kb * (Q[x] + dt * r);
-        if (pressure_dt != 0.0) v -= pressure_dt * (Pr[i] - Pm[i]) * (C == 0 ? igx[i] : igc);
-        Unew[x] = act[x] ? v : Q[x];
-        fzl[i] = fz1[i];
-      }
+      UpdateRow ur{Q + b, U0 + b, Fsrc + b, act + b, Pr, Pr - m_p.stride(C), ih0.data() + g, m_inv_dxc[0].data() + g,
+                   fx, fy0, fy1, fzl, fz1, Unew + b};
+      update(ur, lo[0], hi[0], ka, kb, dt, pressure_dt, w, ihy, ihz, igc);
       std::swap(fy0, fy1);
     }
+    std::swap(pz0, pz1);
   }
 }
 

@@ -134,7 +134,7 @@ class FlowSolver {
   PhaseTimer* m_timer;
   std::array<Field3, 3> m_u, m_u0, m_unew, m_f;
   // Row and plane buffers of the fused flux sweep (momentum_component).
-  std::vector<double> m_row_x, m_row_y0, m_row_y1, m_row_z1, m_plane_z;
+  std::vector<double> m_row_x, m_row_y0, m_row_y1, m_plane_z0, m_plane_z1;
   std::vector<double> m_width_x;  // cell widths along x (projection)
   Field3 m_p, m_div;
   std::array<std::vector<unsigned char>, 3> m_active;

@@ -389,8 +389,15 @@ void MultigridPoisson::coarse_solve(Level& L) {
   // -A p = -r).
   const auto& n = L.n;
   if (m_singular) remove_mean(L, L.r);
-  Field3 x(n[0], n[1], n[2], kG), res(n[0], n[1], n[2], kG), z(n[0], n[1], n[2], kG),
-      d(n[0], n[1], n[2], kG), q(n[0], n[1], n[2], kG);
+  Krylov& cg = m_coarse_cg;
+  if (cg.x.size() != L.p.size())
+    for (Field3* f : {&cg.x, &cg.r, &cg.z, &cg.d, &cg.q}) *f = Field3(n[0], n[1], n[2], kG);
+  Field3& x = cg.x;
+  Field3& res = cg.r;
+  Field3& z = cg.z;
+  Field3& d = cg.d;
+  Field3& q = cg.q;
+  x.fill(0.0);
   auto dot = [&](const Field3& a, const Field3& b) {
     double s = 0.0;
     for (int k = 0; k < n[2]; ++k)
@@ -463,6 +470,7 @@ void MultigridPoisson::vcycle(int l) {
     }
   C.p.fill(0.0);
   vcycle(l + 1);
+  m_prolong_row.resize(static_cast<std::size_t>(C.n[0]) + 2);
   fill_ghosts(C, C.p);
   // Trilinear prolongation in index space: per coarsened axis the nearer
   // coarse centre weighs 3/4, the farther 1/4. Row by row: the four coarse
@@ -481,14 +489,25 @@ void MultigridPoisson::vcycle(int l) {
       const double* a11 = C.p.data() + C.p.index(0, Jf, Kf);
       double* P = L.p.data() + L.p.index(0, j, k);
       const double* iD = L.inv_diag.data() + L.inv_diag.index(0, j, k);
-      const double wi_c = fx == 2 ? 0.75 : 1.0;
-      const double ci = 1.0 - wi_c, wi = wi_c;
-      for (int i = 0; i < L.n[0]; ++i) {
-        if (iD[i] == 0.0) continue;
-        const int I = i / fx, If = fx == 2 ? ((i & 1) ? I + 1 : I - 1) : I;
-        double v = wk * (wj * (wi * a00[I] + ci * a00[If]) + cj * (wi * a10[I] + ci * a10[If]));
-        if (ck != 0.0) v += ck * (wj * (wi * a01[I] + ci * a01[If]) + cj * (wi * a11[I] + ci * a11[If]));
-        P[i] += v;
+      // The y-z interpolated coarse row t (coarse ghosts included), then
+      // along x: 3/4 the nearer, 1/4 the farther coarse value. Solid cells
+      // take no correction (fluid flag as a factor, so the loop vectorises).
+      double* t = m_prolong_row.data() + 1;
+#pragma GCC ivdep
+      for (int I = -1; I <= C.n[0]; ++I) {
+        double v = wk * (wj * a00[I] + cj * a10[I]);
+        if (ck != 0.0) v += ck * (wj * a01[I] + cj * a11[I]);
+        t[I] = v;
+      }
+      if (fx == 2) {
+#pragma GCC ivdep
+        for (int I = 0; I < C.n[0]; ++I) {
+          P[2 * I] += iD[2 * I] != 0.0 ? 0.75 * t[I] + 0.25 * t[I - 1] : 0.0;
+          P[2 * I + 1] += iD[2 * I + 1] != 0.0 ? 0.75 * t[I] + 0.25 * t[I + 1] : 0.0;
+        }
+      } else {
+#pragma GCC ivdep
+        for (int i = 0; i < L.n[0]; ++i) P[i] += iD[i] != 0.0 ? t[i] : 0.0;
       }
     }
   }

@@ -121,6 +121,8 @@ class MultigridPoisson {
   // preconditioned residual, search direction, A d.
   struct Krylov { Field3 x, r, z, d, q; };
   Krylov m_krylov;
+  Krylov m_coarse_cg;  // the coarsest level's CG vectors (its own layout)
+  std::vector<double> m_prolong_row;  // one coarse row with its ghosts (prolongation)
 };
 
 }  // namespace pilcfd::cfd
