@@ -39,6 +39,7 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
     m_u0[cu] = Field3(nx, ny, nz, g);
     m_unew[cu] = Field3(nx, ny, nz, g);
     m_f[cu] = Field3(nx, ny, nz, g);
+    m_force_row[cu].assign(m_f[cu].size() / static_cast<std::size_t>(m_f[cu].stride(1)), 0);
   }
   m_p = Field3(nx, ny, nz, 1);
   m_div = Field3(nx, ny, nz, 1);
@@ -179,8 +180,27 @@ int FlowSolver::face_hi(int c) const {
   return m_comm.physical_boundary(c, 1) ? n - 1 : n;
 }
 
+void FlowSolver::add_force(int c, int i, int j, int k, double f_N) {
+  const auto cu = static_cast<std::size_t>(c);
+  Field3& f = m_f[cu];
+  const std::size_t row = f.index(0, j, k) / static_cast<std::size_t>(f.stride(1));
+  if (!m_force_row[cu][row]) {
+    m_force_row[cu][row] = 1;
+    m_force_rows[cu].push_back(f.index(-kGhost, j, k));
+  }
+  f(i, j, k) += f_N;
+}
+
 void FlowSolver::clear_forces() {
-  for (auto& f : m_f) f.fill(0.0);
+  for (std::size_t c = 0; c < 3; ++c) {
+    double* F = m_f[c].data();
+    const auto sx = static_cast<std::size_t>(m_f[c].stride(1));
+    for (std::size_t b : m_force_rows[c]) {
+      std::fill(F + b, F + b + sx, 0.0);
+      m_force_row[c][b / sx] = 0;
+    }
+    m_force_rows[c].clear();
+  }
 }
 
 void FlowSolver::apply_boundary(int d) {
@@ -309,10 +329,10 @@ struct UpdateRow {
 // the flux divergence. Branch-free, so the row vectorises. kU0: a stage
 // after the first (ka != 0); kP: an intermediate stage of the final-stage
 // projection (pressure_dt != 0); kAct: solids present (inactive faces keep
-// q; without solids every location of the update range is active). The
-// variants leave out terms that are exactly zero, so all give the same
-// result as the general formula.
-template <int C, bool kU0, bool kP, bool kAct>
+// q; without solids every location of the update range is active); kF: a
+// row that holds a source force. The variants leave out terms that are
+// exactly zero, so all give the same result as the general formula.
+template <int C, bool kU0, bool kP, bool kAct, bool kF>
 void update_row(const UpdateRow& r, int i0, int i1, double ka, double kb, double dt, double pressure_dt, double w,
                 double ihy, double ihz, double igc) {
   const double* q = r.q;
@@ -331,7 +351,8 @@ void update_row(const UpdateRow& r, int i0, int i1, double ka, double kb, double
   double* out = r.out;
 #pragma GCC ivdep
   for (int i = i0; i <= i1; ++i) {
-    double rhs = f[i] * w * ihx[i];
+    double rhs = 0.0;
+    if constexpr (kF) rhs = f[i] * w * ihx[i];
     rhs -= (fx[i + 1] - fx[i]) * ihx[i];
     rhs -= (fy1[i] - fy0[i]) * ihy;
     rhs -= (fz1[i] - fzl[i]) * ihz;
@@ -345,10 +366,10 @@ void update_row(const UpdateRow& r, int i0, int i1, double ka, double kb, double
 
 using UpdateRowFn = void (*)(const UpdateRow&, int, int, double, double, double, double, double, double, double, double);
 
-template <int C, bool kAct>
+template <int C, bool kAct, bool kF>
 UpdateRowFn update_row_variant(bool u0, bool pressure) {
-  if (u0) return pressure ? &update_row<C, true, true, kAct> : &update_row<C, true, false, kAct>;
-  return pressure ? &update_row<C, false, true, kAct> : &update_row<C, false, false, kAct>;
+  if (u0) return pressure ? &update_row<C, true, true, kAct, kF> : &update_row<C, true, false, kAct, kF>;
+  return pressure ? &update_row<C, false, true, kAct, kF> : &update_row<C, false, false, kAct, kF>;
 }
 
 }  // namespace
@@ -371,6 +392,7 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
   const double* A1 = m_u[1].data();
   const double* A2 = m_u[2].data();
   const double* Fsrc = m_f[cu].data();
+  const unsigned char* force_row = m_force_row[cu].data();
   const unsigned char* near = m_near_solid.data();
   const std::ptrdiff_t sC = uc.stride(C), s1 = uc.stride(1), s2 = uc.stride(2);
   const double nu = m_settings.nu_m2ps;
@@ -405,7 +427,9 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
   for (int j = lo[1]; j <= hi[1]; ++j)
     flux_row<C, 2, kSolid>(Q, A2, near, sC, s2, nu, &id2[static_cast<std::size_t>(lo[2] + o2)], uc.index(0, j, lo[2]),
                            lo[0], hi[0], pz0 + row * static_cast<std::size_t>(j - lo[1]));
-  const UpdateRowFn update = update_row_variant<C, kSolid>(!first_stage, pressure_dt != 0.0);
+  // Rows without a source force skip the force field.
+  const UpdateRowFn update = update_row_variant<C, kSolid, false>(!first_stage, pressure_dt != 0.0);
+  const UpdateRowFn update_forced = update_row_variant<C, kSolid, true>(!first_stage, pressure_dt != 0.0);
   for (int k = lo[2]; k <= hi[2]; ++k) {
     flux_row<C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(lo[1] + o1)], uc.index(0, lo[1], k),
                            lo[0], hi[0], fy0);
@@ -424,9 +448,10 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
       // projection): - pressure_dt (p_c - p_c-1) / centre distance.
       const double* Pr = m_p.data() + m_p.index(0, j, k);
       const double igc = C == 1 ? m_inv_dxc[1][static_cast<std::size_t>(j + g)] : C == 2 ? m_inv_dxc[2][static_cast<std::size_t>(k + g)] : 0.0;
+      const bool forced = force_row[b / static_cast<std::size_t>(s1)] != 0;
       UpdateRow ur{Q + b, U0 + b, Fsrc + b, act + b, Pr, Pr - m_p.stride(C), ih0.data() + g, m_inv_dxc[0].data() + g,
                    fx, fy0, fy1, fzl, fz1, Unew + b};
-      update(ur, lo[0], hi[0], ka, kb, dt, pressure_dt, w, ihy, ihz, igc);
+      (forced ? update_forced : update)(ur, lo[0], hi[0], ka, kb, dt, pressure_dt, w, ihy, ihz, igc);
       std::swap(fy0, fy1);
     }
     std::swap(pz0, pz1);

@@ -81,8 +81,11 @@ class FlowSolver {
   Field3& pressure() { return m_p; }  // kinematic, m^2/s^2
   const Field3& pressure() const { return m_p; }
   // Face forces (N) of the sources on the air; see sources/deposit.hpp.
-  Field3& force(int c) { return m_f[static_cast<std::size_t>(c)]; }
+  // Written only through add_force, which records the grid rows that carry
+  // a force: the stage update reads the force field on those rows only, and
+  // clear_forces zeroes only them.
   const Field3& force(int c) const { return m_f[static_cast<std::size_t>(c)]; }
+  void add_force(int c, int i, int j, int k, double f_N);
   void clear_forces();
 
   // Sets every open face to `u` (domain-boundary faces to their boundary
@@ -133,6 +136,10 @@ class FlowSolver {
   FlowSettings m_settings;
   PhaseTimer* m_timer;
   std::array<Field3, 3> m_u, m_u0, m_unew, m_f;
+  // Per component: flag per grid row (j, k, ghosts included) that holds a
+  // force, and the flagged rows' start indices.
+  std::array<std::vector<unsigned char>, 3> m_force_row;
+  std::array<std::vector<std::size_t>, 3> m_force_rows;
   // Row and plane buffers of the fused flux sweep (momentum_component).
   std::vector<double> m_row_x, m_row_y0, m_row_y1, m_plane_z0, m_plane_z1;
   std::vector<double> m_width_x;  // cell widths along x (projection)

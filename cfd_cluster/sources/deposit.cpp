@@ -18,13 +18,12 @@ DepositReport deposit_sources(std::span<const SourcePoint> points, const CellLoc
       for (int d = 0; d < 3; ++d)
         if (d != comp && (c[static_cast<std::size_t>(d)] < 0 || c[static_cast<std::size_t>(d)] >= n[d])) ok = false;
       if (!ok) continue;
-      Field3& f = solver.force(comp);
       const double half = 0.5 * s.f_N[static_cast<std::size_t>(comp)];
       for (int side = 0; side < 2; ++side) {
         std::array<int, 3> q = c;
         q[static_cast<std::size_t>(comp)] += side;
         if (q[static_cast<std::size_t>(comp)] < 0 || q[static_cast<std::size_t>(comp)] > n[comp]) continue;
-        f(q[0], q[1], q[2]) += half;
+        solver.add_force(comp, q[0], q[1], q[2], half);
       }
       if (c[static_cast<std::size_t>(comp)] >= 0 && c[static_cast<std::size_t>(comp)] < n[comp]) counted = true;
     }
