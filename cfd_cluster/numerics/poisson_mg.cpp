@@ -519,10 +519,11 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   Level& L = m_levels[0];
   if (p.ghost() != kG || rhs.ghost() != kG || p.size() != L.p.size() || rhs.size() != L.r.size())
     throw std::invalid_argument("MultigridPoisson::solve: p and rhs need the block's shape with ghost width 1");
-  // Same layout as the level arrays: plain copies. Solid cells hold zeros in
-  // both (the operator never writes them).
+  // Same layout as the level arrays: the right-hand side is copied, p's
+  // storage is swapped in (and back out on return). Solid cells hold zeros
+  // in both (the operator never writes them).
   L.r.raw() = rhs.raw();
-  L.p.raw() = p.raw();
+  std::swap(L.p.raw(), p.raw());
   if (m_singular) remove_mean(L, L.r);
   fill_ghosts(L, L.p);
   const double bnorm = fluid_norm(L, L.r);
@@ -543,7 +544,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
     remove_mean(L, L.p);
     fill_ghosts(L, L.p);
   }
-  p.raw() = L.p.raw();
+  std::swap(L.p.raw(), p.raw());
   return out;
 }
 
@@ -558,7 +559,9 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
   if (K.x.size() != L.p.size()) {
     for (Field3* f : {&K.x, &K.r, &K.z, &K.d, &K.q}) *f = Field3(L.n[0], L.n[1], L.n[2], kG);
   }
-  K.x.raw() = L.p.raw();
+  // The level-0 arrays and the CG vectors share one layout: storage is
+  // swapped, not copied (x takes the initial guess, ghosts filled).
+  std::swap(K.x.raw(), L.p.raw());
   const auto& n = L.n;
   auto owned = [&](auto&& fn) {
     for (int k = 0; k < n[2]; ++k)
@@ -577,12 +580,14 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
   // r = b - A x (L.r holds b until the first preconditioning; 0 in solid cells).
   out.rel_residual = std::sqrt(m_comm.sum(residual(L, K.x, K.r))) / bnorm;
   // z = M r: one V-cycle from zero on the right-hand side r.
+  // The cycle only reads level 0's right-hand side, so r is lent to it.
   auto precondition = [&] {
-    L.r.raw() = K.r.raw();
+    std::swap(L.r.raw(), K.r.raw());
     L.p.fill(0.0);
     vcycle(0);
     if (m_singular) remove_mean(L, L.p);
-    K.z.raw() = L.p.raw();
+    std::swap(L.r.raw(), K.r.raw());
+    std::swap(K.z.raw(), L.p.raw());
     ++out.cycles;
   };
   if (out.rel_residual > rel_tol && out.cycles < max_cycles) {
@@ -625,7 +630,7 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
       owned([&](std::size_t q) { Dw[q] = Z[q] + beta * Dw[q]; });
     }
   }
-  L.p.raw() = K.x.raw();
+  std::swap(L.p.raw(), K.x.raw());
   fill_ghosts(L, L.p);
 }
 
