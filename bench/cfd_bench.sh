@@ -6,7 +6,9 @@
 # scenarios/cfd_hover_oge_4ft.toml at t = 10 s, made here first). Prints each
 # JSON result and a summary table; the files land in WORK (default build/bench/).
 #
-#   bash bench/cfd_bench.sh [--steps N] [--ranks "1 2"] [--solver PATH] [--work DIR] [--case TOML] [--no-developed]
+#   bash bench/cfd_bench.sh [--steps N] [--ranks "1 2"] [--solver PATH] [--work DIR] [--case TOML]
+#                           [--tol R] [--no-developed]
+# --tol overrides the scenario's cfd.numerics.poisson_rel_tol in the timed runs.
 set -euo pipefail
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,6 +18,7 @@ SOLVER="build/release/cfd_cluster/pilcfd-cfd-solver"
 WORK="build/bench"
 CASE="scenarios/bench_hover_4ft.toml"
 DEVELOPED=1
+TOL=""
 WAKE="scenarios/cfd_hover_oge_4ft.toml"
 
 die() { echo "cfd_bench.sh: error: $*" >&2; exit 1; }
@@ -26,8 +29,9 @@ while [[ $# -gt 0 ]]; do
     --solver) SOLVER="${2:?}"; shift 2 ;;
     --work) WORK="${2:?}"; shift 2 ;;
     --case) CASE="${2:?}"; shift 2 ;;
+    --tol) TOL="${2:?}"; shift 2 ;;
     --no-developed) DEVELOPED=0; shift ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -35,6 +39,11 @@ cd "$REPO"
 [[ "$STEPS" =~ ^[0-9]+$ && "$STEPS" -ge 10 ]] || die "--steps must be an integer >= 10 (the first steps are warm-up)"
 [[ -x "$SOLVER" ]] || die "$SOLVER not found: build first (cmake --preset release && cmake --build --preset release)"
 [[ -f "$CASE" ]] || die "$CASE not found"
+if [[ -n "$TOL" ]]; then
+  /usr/bin/python3 -c 'import sys; v = float(sys.argv[1]); sys.exit(0 if 1e-14 <= v <= 0.5 else 1)' "$TOL" 2>/dev/null \
+    || die "--tol must be a number in [1e-14, 0.5] (cfd.numerics.poisson_rel_tol), got '$TOL'"
+  grep -q '^poisson_rel_tol = ' "$CASE" || die "$CASE has no poisson_rel_tol line for --tol to replace"
+fi
 mkdir -p "$WORK"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
@@ -42,6 +51,11 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # output to DIR, plus extra [cfd.output] lines.
 scenario_copy() {  # src dst dir extra-lines
   sed -e "s|\"\.\./data/|\"$REPO/data/|" -e "s|^dir = .*|dir = \"$3\"\n$4|" "$1" >"$2"
+}
+
+# The timed copy of a scenario: --tol applied.
+with_tol() {  # file
+  [[ -z "$TOL" ]] || sed -i "s/^poisson_rel_tol = .*/poisson_rel_tol = $TOL/" "$1"
 }
 
 # One benchmark run: ranks, scenario, output JSON.
@@ -65,7 +79,9 @@ bench_run() {
 files=()
 for n in $RANKS; do
   [[ "$n" =~ ^[1-9][0-9]*$ ]] || die "--ranks: '$n' is not a rank count"
-  bench_run "$n" "$CASE" "$WORK/cfd_bench_${n}rank.json"
+  scenario_copy "$CASE" "$WORK/bench_rest_${n}rank.toml" "$WORK/rest_${n}rank" ""
+  with_tol "$WORK/bench_rest_${n}rank.toml"
+  bench_run "$n" "$WORK/bench_rest_${n}rank.toml" "$WORK/cfd_bench_${n}rank.json"
   if [[ "$DEVELOPED" == 1 ]]; then
     dev="$(cd "$WORK" && pwd)/developed_${n}rank"
     rm -rf "$dev"
@@ -75,6 +91,7 @@ for n in $RANKS; do
       >"$WORK/wake_${n}rank.log" 2>&1 || { tail -20 "$WORK/wake_${n}rank.log" >&2; die "developing the wake failed"; }
     [[ -f "$dev/checkpoint/manifest" ]] || die "no checkpoint in $dev/checkpoint"
     scenario_copy "$CASE" "$WORK/bench_developed_${n}rank.toml" "$dev/bench" "restart_from = \"$dev/checkpoint\""
+    with_tol "$WORK/bench_developed_${n}rank.toml"
     bench_run "$n" "$WORK/bench_developed_${n}rank.toml" "$WORK/cfd_bench_developed_${n}rank.json"
   fi
 done
@@ -82,13 +99,13 @@ done
 /usr/bin/python3 - "${files[@]}" <<'EOF'
 import json, sys
 rows = [json.load(open(f)) for f in sys.argv[1:]]
-print("state      t (s)    ranks  cells    dt_s  s/step p50  s/step p95  cell-updates/s  RTF    conv  poisson  halo  sources  sampling  RSS MB  MG cycles")
+print("state      t (s)    ranks  cells    dt_s  tol    s/step p50  s/step p95  cell-updates/s  RTF    conv  poisson  halo  sources  sampling  RSS MB  MG cycles")
 for j in rows:
     s = j["share"]
     t1 = j["sim_time_s"]
     t0 = t1 - j["dt_s"] * j["steps"]
     state = "from rest" if t0 < 1e-9 else "developed"
-    print(f"{state:<9}  {t0:>4.1f}-{t1:<5.1f}  {j['ranks']:>5}  {j['cells']:>7}  {j['dt_s']:.2f}  {j['wall_s_per_step_p50']:>10.4f}  {j['wall_s_per_step_p95']:>10.4f}"
+    print(f"{state:<9}  {t0:>4.1f}-{t1:<5.1f}  {j['ranks']:>5}  {j['cells']:>7}  {j['dt_s']:.2f}  {j['poisson_rel_tol']:.0e}  {j['wall_s_per_step_p50']:>10.4f}  {j['wall_s_per_step_p95']:>10.4f}"
           f"  {j['cell_updates_per_s']:>14.3e}  {j['real_time_factor']:.3f}  {s['convection']:.2f}  {s['poisson']:>7.2f}"
           f"  {s['halo']:.2f}  {s['sources']:>7.3f}  {s['sampling']:>8.3f}  {j['peak_rss_mb']:>6.0f}  {j['poisson_cycles_per_step']:>9.2f}")
 print("(shares: fraction of the timed wall time per phase; halo time is spent inside the convection and Poisson phases)")

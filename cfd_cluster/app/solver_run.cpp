@@ -205,6 +205,7 @@ nlohmann::json SolverRun::run() {
   j["decomposition"] = m_comm->dims();
   j["dt_s"] = dt;
   j["rk_stages"] = m_cfg.flow.rk_stages;
+  j["poisson_rel_tol"] = m_cfg.flow.poisson_rel_tol;
   j["projection"] = m_cfg.flow.projection == Projection::final_stage ? "final_stage" : "every_stage";
   j["steps"] = steps;
   j["timed_steps"] = wall.size();

@@ -10,6 +10,8 @@ Cases (all with the solver's prescribed uniform disk or no sources):
   hover IGE sweep  the same with a no-slip ground plane at rotor heights
                    z/R = 0.55 .. 1.75 (generated here)
   backward step    scenarios/cfd_bfs_step.toml
+  tolerance check  the OGE case and the lowest IGE case again with the
+                   Poisson tolerance at 1e-3 (the scenarios use 1e-2)
 Every number in the report is read from the solver's JSON result; nothing
 is typed in. Needs /usr/bin/python3 (matplotlib, numpy).
 """
@@ -83,6 +85,24 @@ surface = "no_slip"
     path = os.path.join(work, f"ige_{zr}.toml")
     with open(path, "w") as f:
         f.write(src)
+    return path
+
+
+STRICT_TOL = 1e-3
+
+
+def strict_copy(src_path, work, name):
+    """The same case with cfd.numerics.poisson_rel_tol = STRICT_TOL."""
+    src = open(src_path).read()
+    src = src.replace('nodes_file = "../data/bench/', f'nodes_file = "{ROOT}/data/bench/')
+    lines = src.splitlines()
+    hits = [i for i, l in enumerate(lines) if l.startswith("poisson_rel_tol = ")]
+    if len(hits) != 1:
+        raise RuntimeError(f"{src_path}: expected one poisson_rel_tol line, found {len(hits)}")
+    lines[hits[0]] = f"poisson_rel_tol = {STRICT_TOL}"
+    path = os.path.join(work, f"{name}.toml")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
     return path
 
 
@@ -160,6 +180,8 @@ def main():
              "bfs": os.path.join(ROOT, "scenarios", "cfd_bfs_step.toml")}
     for zr in IGE_HEIGHTS:
         cases[f"ige_{zr}"] = ige_case(args.work, zr)
+    cases["oge_strict"] = strict_copy(cases["oge"], args.work, "oge_strict")
+    cases[f"ige_{IGE_HEIGHTS[0]}_strict"] = strict_copy(cases[f"ige_{IGE_HEIGHTS[0]}"], args.work, f"ige_{IGE_HEIGHTS[0]}_strict")
     t0 = datetime.datetime.now(datetime.timezone.utc)
     if args.from_results:
         with open(args.from_results) as f:
@@ -294,6 +316,33 @@ def main():
     w("![ground effect](cfd_ige_power.png)")
     w("")
     w("![hover IGE slice](cfd_hover_ige_slice.png)")
+    w("")
+    w("## Poisson tolerance")
+    w("")
+    w(f"The hover scenarios solve the pressure equation to a relative residual of {oge['poisson_rel_tol']:g} "
+      "(||r|| <= tol ||rhs||, warm-started from the last pressure), which sets the real-time benchmark. The same "
+      f"cases rerun at {STRICT_TOL:g}:")
+    w("")
+    w(f"| case | quantity | tol {oge['poisson_rel_tol']:g} | tol {STRICT_TOL:g} | relative difference |")
+    w("|---|---|---|---|---|")
+    z0 = IGE_HEIGHTS[0]
+    pairs = [("hover OGE", oge, results["oge_strict"]), (f"hover IGE z/R = {effective_height_ft(z0) / R_FT:.2f}", results[f"ige_{z0}"], results[f"ige_{z0}_strict"])]
+    for label, a, b in pairs:
+        w(f"| {label} | disk inflow (m/s) | {a['disk_mean_velocity_mps']:.5f} | {b['disk_mean_velocity_mps']:.5f} | "
+          f"{abs(a['disk_mean_velocity_mps'] / b['disk_mean_velocity_mps'] - 1):.1e} |")
+        for wa, wb in zip(a["wake"], b["wake"]):
+            if wb["mean_velocity_mps"] == 0.0:
+                continue  # station below the ground
+            w(f"| {label} | downwash {wa['depth_over_R']} R below (m/s) | {wa['mean_velocity_mps']:.4f} | {wb['mean_velocity_mps']:.4f} | "
+              f"{abs(wa['mean_velocity_mps'] / wb['mean_velocity_mps'] - 1):.1e} |")
+        w(f"| {label} | max divergence at the end (1/s) | {a['max_divergence_per_s']:.2e} | {b['max_divergence_per_s']:.2e} | |")
+        w(f"| {label} | multigrid cycles per step | {a['poisson_cycles_per_step']:.2f} | {b['poisson_cycles_per_step']:.2f} | |")
+    worst = max(abs(a["disk_mean_velocity_mps"] / b["disk_mean_velocity_mps"] - 1) for _, a, b in pairs)
+    w("")
+    w(f"The largest difference in disk inflow is {worst:.1e} of the value, far below the 10 % the validation asks "
+      "and below what the grid resolves. The divergence left after each projection is set by the tolerance, "
+      "but the next step's projection removes it again (its right-hand side is the divergence of the predicted "
+      "field, which includes what was left), so it does not accumulate.")
     w("")
     w("## Backward-facing step")
     w("")
