@@ -224,36 +224,39 @@ void FlowSolver::apply_boundary(int d) {
       const int mmax = normal ? g : (s == 0 ? g : g + 1);
       // One "line" per point of the boundary plane: along x in rows of
       // length `len` where the plane contains x, single points otherwise.
-      auto line = [&](std::size_t f, int len) {
+      // `len` boundary points from f, `st` apart: along x (contiguous)
+      // where the plane contains x, along y (stride sy) for the x planes.
+      auto line = [&](std::size_t f, int len, std::ptrdiff_t st) {
+        const auto at = [&](double* base, int i) -> double& { return base[i * st]; };
         if (normal) {
           if (kind == BoundaryKind::inflow)
-            for (int i = 0; i < len; ++i) U[f + static_cast<std::size_t>(i)] = wind;
+            for (int i = 0; i < len; ++i) at(U + f, i) = wind;
           if (kind == BoundaryKind::slip || kind == BoundaryKind::no_slip)
-            for (int i = 0; i < len; ++i) U[f + static_cast<std::size_t>(i)] = 0.0;
+            for (int i = 0; i < len; ++i) at(U + f, i) = 0.0;
         }
         for (int m = 1; m <= mmax; ++m) {
           double* G = U + static_cast<std::ptrdiff_t>(f) + m * out;
           const int mi = normal ? m : std::min(m - 1, n - 1);
-          const double* I = U + static_cast<std::ptrdiff_t>(f) - mi * out;
-          const double* F = U + f;
+          double* I = U + static_cast<std::ptrdiff_t>(f) - mi * out;
+          double* F = U + f;
           switch (kind) {
-            case BoundaryKind::inflow: for (int i = 0; i < len; ++i) G[i] = wind; break;
-            case BoundaryKind::outflow: for (int i = 0; i < len; ++i) G[i] = F[i]; break;
+            case BoundaryKind::inflow: for (int i = 0; i < len; ++i) at(G, i) = wind; break;
+            case BoundaryKind::outflow: for (int i = 0; i < len; ++i) at(G, i) = at(F, i); break;
             case BoundaryKind::slip:
-              if (normal) for (int i = 0; i < len; ++i) G[i] = -I[i];
-              else for (int i = 0; i < len; ++i) G[i] = I[i];
+              if (normal) for (int i = 0; i < len; ++i) at(G, i) = -at(I, i);
+              else for (int i = 0; i < len; ++i) at(G, i) = at(I, i);
               break;
-            default: for (int i = 0; i < len; ++i) G[i] = -I[i]; break;
+            default: for (int i = 0; i < len; ++i) at(G, i) = -at(I, i); break;
           }
         }
       };
       if (d == 0) {
-        for (int k = -g; k <= u.n(2) + g; ++k)
-          for (int j = -g; j <= u.n(1) + g; ++j) line(u.index(b, j, k), 1);
+        const int len = u.n(1) + 2 * g + 1;
+        for (int k = -g; k <= u.n(2) + g; ++k) line(u.index(b, -g, k), len, u.stride(1));
       } else {
         const int len = u.n(0) + 2 * g + 1;
         const int other = d == 1 ? 2 : 1;
-        for (int q = -g; q <= u.n(other) + g; ++q) line(d == 1 ? u.index(-g, b, q) : u.index(-g, q, b), len);
+        for (int q = -g; q <= u.n(other) + g; ++q) line(d == 1 ? u.index(-g, b, q) : u.index(-g, q, b), len, 1);
       }
     }
   }
