@@ -272,7 +272,7 @@ solvers
     pFinal
     {
         $p;
-        relTol          1e-3;   // pilcfd: poisson_rel_tol 1e-3
+        relTol          1e-2;   // pilcfd: poisson_rel_tol 1e-2 (bench_hover_4ft.toml)
     }
     "(U|UFinal)"
     {

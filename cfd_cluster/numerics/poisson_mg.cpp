@@ -297,13 +297,13 @@ double MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out
 
 void MultigridPoisson::apply(const Field3& p, Field3& out) const { apply_level(m_levels[0], p, out); }
 
-void MultigridPoisson::smooth(Level& L, int sweeps) {
-  if (L.separable) smooth_impl<true>(L, sweeps);
-  else smooth_impl<false>(L, sweeps);
+void MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess) {
+  if (L.separable) smooth_impl<true>(L, sweeps, zero_guess);
+  else smooth_impl<false>(L, sweeps, zero_guess);
 }
 
 template <bool kSep>
-void MultigridPoisson::smooth_impl(Level& L, int sweeps) {
+void MultigridPoisson::smooth_impl(Level& L, int sweeps, bool zero_guess) {
   const auto& n = L.n;
   Field3& p = L.p;
   const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
@@ -325,6 +325,16 @@ void MultigridPoisson::smooth_impl(Level& L, int sweeps) {
           const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
           const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
           const double ayz = wy * wz;
+          if (zero_guess && s == 0 && colour == 0) {
+            // From p = 0 the first colour's neighbours are all zero: p
+            // need not be cleared, and the second colour reads only the
+            // first (its six neighbours have the other parity).
+            for (int i = parity; i < n[0]; i += 2) {
+              const std::size_t c = b + static_cast<std::size_t>(i);
+              P[c] = (0.0 - R[c]) * iD[c];
+            }
+            continue;
+          }
           for (int i = parity; i < n[0]; i += 2) {
             const std::size_t c = b + static_cast<std::size_t>(i);
             double nb;
@@ -443,13 +453,13 @@ void MultigridPoisson::coarse_solve(Level& L) {
   fill_ghosts(L, L.p);
 }
 
-void MultigridPoisson::vcycle(int l) {
+void MultigridPoisson::vcycle(int l, bool zero_guess) {
   Level& L = m_levels[static_cast<std::size_t>(l)];
   if (l + 1 == static_cast<int>(m_levels.size())) {
     coarse_solve(L);
     return;
   }
-  smooth(L, m_settings.pre_sweeps);
+  smooth(L, m_settings.pre_sweeps, zero_guess);
   residual(L, L.p, L.res);
   Level& C = m_levels[static_cast<std::size_t>(l + 1)];
   const int fx = C.coarsened[0] ? 2 : 1, fy = C.coarsened[1] ? 2 : 1, fz = C.coarsened[2] ? 2 : 1;
@@ -468,8 +478,7 @@ void MultigridPoisson::vcycle(int l) {
         Cr[i] = CiD[i] != 0.0 ? s : 0.0;
       }
     }
-  C.p.fill(0.0);
-  vcycle(l + 1);
+  vcycle(l + 1, true);
   m_prolong_row.resize(static_cast<std::size_t>(C.n[0]) + 2);
   fill_ghosts(C, C.p);
   // Trilinear prolongation in index space: per coarsened axis the nearer
@@ -512,7 +521,7 @@ void MultigridPoisson::vcycle(int l) {
     }
   }
   fill_ghosts(L, L.p);
-  smooth(L, m_settings.post_sweeps);
+  smooth(L, m_settings.post_sweeps, false);
 }
 
 PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles) {
@@ -536,7 +545,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
     for (;;) {
       out.rel_residual = std::sqrt(m_comm.sum(residual(L, L.p, L.res))) / bnorm;
       if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
-      vcycle(0);
+      vcycle(0, false);
       ++out.cycles;
     }
   }
@@ -583,8 +592,7 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
   // The cycle only reads level 0's right-hand side, so r is lent to it.
   auto precondition = [&] {
     std::swap(L.r.raw(), K.r.raw());
-    L.p.fill(0.0);
-    vcycle(0);
+    vcycle(0, true);
     if (m_singular) remove_mean(L, L.p);
     std::swap(L.r.raw(), K.r.raw());
     std::swap(K.z.raw(), L.p.raw());

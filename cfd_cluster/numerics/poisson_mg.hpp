@@ -97,11 +97,13 @@ class MultigridPoisson {
   };
 
   void build_coefficients(Level& L);
-  void smooth(Level& L, int sweeps);
+  // zero_guess: L.p is taken as 0 (its contents are not read).
+  void smooth(Level& L, int sweeps, bool zero_guess);
   // out = L.r - A p on fluid cells (0 in solid cells); returns this rank's
   // sum of out^2.
   static double residual(const Level& L, const Field3& p, Field3& out);
-  void vcycle(int l);
+  // One V-cycle on level l from L.p (or from zero, without reading L.p).
+  void vcycle(int l, bool zero_guess);
   void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
   void coarse_solve(Level& L);
   void fill_ghosts(Level& L, Field3& f);
@@ -109,7 +111,7 @@ class MultigridPoisson {
   void remove_mean(Level& L, Field3& f);
   static void apply_level(const Level& L, const Field3& p, Field3& out);
   template <bool kSep, bool kResidual> static double apply_impl(const Level& L, const Field3& p, Field3& out);
-  template <bool kSep> void smooth_impl(Level& L, int sweeps);
+  template <bool kSep> void smooth_impl(Level& L, int sweeps, bool zero_guess);
 
   BlockComm& m_comm;
   MgSettings m_settings;
