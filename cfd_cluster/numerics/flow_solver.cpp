@@ -511,14 +511,18 @@ void FlowSolver::outflow_faces() {
       if (!m_comm.physical_boundary(d, s) || m_bc.kind[du][static_cast<std::size_t>(s)] != BoundaryKind::outflow) continue;
       int lo[3] = {0, 0, 0}, hi[3] = {m_block.nx() - 1, m_block.ny() - 1, m_block.nz() - 1};
       lo[d] = hi[d] = s == 0 ? 0 : n;
+      // The mask has the velocity's layout: the boundary cell and the
+      // first interior face are one stride inward (on the low side the
+      // cell has the face's index).
+      const std::ptrdiff_t in = s == 0 ? u.stride(d) : -u.stride(d);
+      const std::ptrdiff_t cell = s == 0 ? 0 : in;
+      double* U = u.data();
+      const unsigned char* M = m_mask.data.data();
       for (int k = lo[2]; k <= hi[2]; ++k)
-        for (int j = lo[1]; j <= hi[1]; ++j)
-          for (int i = lo[0]; i <= hi[0]; ++i) {
-            int in[3] = {i, j, k}, cell[3] = {i, j, k};
-            in[d] += s == 0 ? 1 : -1;
-            cell[d] = s == 0 ? 0 : n - 1;
-            u(i, j, k) = m_mask(cell[0], cell[1], cell[2]) == kFluid ? u(in[0], in[1], in[2]) : 0.0;
-          }
+        for (int j = lo[1]; j <= hi[1]; ++j) {
+          const auto f0 = static_cast<std::ptrdiff_t>(u.index(lo[0], j, k));
+          for (std::ptrdiff_t f = f0; f <= f0 + (hi[0] - lo[0]); ++f) U[f] = M[f + cell] == kFluid ? U[f + in] : 0.0;
+        }
     }
   }
 }
