@@ -15,7 +15,7 @@ add_library(pilcfd_cfd_core STATIC
   sources/disk.cpp sources/locator.cpp sources/deposit.cpp sources/sampler.cpp)
 add_library(pilcfd::cfd_core ALIAS pilcfd_cfd_core)
 target_include_directories(pilcfd_cfd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pilcfd_cfd_core PUBLIC pilcfd::common PRIVATE nanoflann::nanoflann pilcfd_warnings)
+target_link_libraries(pilcfd_cfd_core PUBLIC pilcfd::common PRIVATE Eigen3::Eigen nanoflann::nanoflann pilcfd_warnings)
 target_compile_options(pilcfd_cfd_core PRIVATE $<$<CONFIG:Release>:-O3 -march=native>)
 
 add_library(pilcfd_cfd_parallel STATIC parallel/mpi_comm.cpp parallel/hypre_poisson.cpp)

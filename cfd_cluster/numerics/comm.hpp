@@ -27,6 +27,9 @@ class BlockComm {
   virtual double max(double local) = 0;
   virtual long long sum(long long local) = 0;
   virtual void sum_in_place(std::span<double> values) = 0;
+  // Every rank's `local` (counts[r] values from rank r, the same counts on
+  // every rank), concatenated in rank order into `all`.
+  virtual void allgather(std::span<const double> local, std::span<const int> counts, std::vector<double>& all) = 0;
   virtual int rank() const = 0;
   virtual int size() const = 0;
 };
@@ -46,6 +49,9 @@ class SerialComm final : public BlockComm {
   double max(double v) override { return v; }
   long long sum(long long v) override { return v; }
   void sum_in_place(std::span<double>) override {}
+  void allgather(std::span<const double> local, std::span<const int>, std::vector<double>& all) override {
+    all.assign(local.begin(), local.end());
+  }
   int rank() const override { return 0; }
   int size() const override { return 1; }
 

@@ -1,5 +1,7 @@
 #include "numerics/poisson_mg.hpp"
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -133,6 +135,111 @@ MultigridPoisson::MultigridPoisson(const Block& block, const MaskField& mask,
     for (int s = 0; s < 2; ++s)
       if (m_bc[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)] == PressureBc::dirichlet && m_physical[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)]) dirichlet += 1.0;
   m_singular = m_comm.sum(dirichlet) == 0.0;
+  if (m_settings.coarse_direct && !m_singular && m_levels.size() > 1) setup_coarse_direct();
+}
+
+MultigridPoisson::~MultigridPoisson() = default;
+
+struct MultigridPoisson::CoarseDirect {
+  std::array<int, 3> n{};                   // global cells of the coarsest level
+  std::vector<int> counts;                  // cells per rank
+  std::vector<std::array<int, 6>> boxes;    // per rank: offset, local count
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  std::vector<double> local, all;
+  Eigen::VectorXd b, x;
+  // Global cell index of each gathered value (rank order, then k, j, i).
+  std::vector<int> order;
+};
+
+void MultigridPoisson::setup_coarse_direct() {
+  const Level& C = m_levels.back();
+  auto D = std::make_unique<CoarseDirect>();
+  const int ranks = m_comm.size();
+  for (int d = 0; d < 3; ++d) D->n[static_cast<std::size_t>(d)] = static_cast<int>(C.global_faces[static_cast<std::size_t>(d)].size()) - 1;
+  // A periodic axis of fewer than 3 cells would couple a cell to itself.
+  for (int d = 0; d < 3; ++d)
+    if (m_bc[static_cast<std::size_t>(d)][0] == PressureBc::periodic && D->n[static_cast<std::size_t>(d)] < 3) return;
+  std::vector<double> box = {double(C.off[0]), double(C.off[1]), double(C.off[2]), double(C.n[0]), double(C.n[1]), double(C.n[2])};
+  std::vector<int> six(static_cast<std::size_t>(ranks), 6);
+  std::vector<double> boxes;
+  m_comm.allgather(box, six, boxes);
+  D->boxes.resize(static_cast<std::size_t>(ranks));
+  D->counts.resize(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r) {
+    auto& bx = D->boxes[static_cast<std::size_t>(r)];
+    for (int q = 0; q < 6; ++q) bx[static_cast<std::size_t>(q)] = static_cast<int>(boxes[static_cast<std::size_t>(6 * r + q)]);
+    D->counts[static_cast<std::size_t>(r)] = bx[3] * bx[4] * bx[5];
+  }
+  for (int r = 0; r < ranks; ++r) {
+    const auto& bx = D->boxes[static_cast<std::size_t>(r)];
+    for (int k = 0; k < bx[5]; ++k)
+      for (int j = 0; j < bx[4]; ++j)
+        for (int i = 0; i < bx[3]; ++i)
+          D->order.push_back(bx[0] + i + D->n[0] * (bx[1] + j + D->n[1] * (bx[2] + k)));
+  }
+  const int N = D->n[0] * D->n[1] * D->n[2];
+  if (static_cast<int>(D->order.size()) != N) throw std::logic_error("MultigridPoisson: coarse boxes do not tile the domain");
+  // This rank's diagonal and low-face coefficients, gathered.
+  std::vector<double> mine;
+  for (int k = 0; k < C.n[2]; ++k)
+    for (int j = 0; j < C.n[1]; ++j)
+      for (int i = 0; i < C.n[0]; ++i) {
+        mine.push_back(C.diag(i, j, k));
+        for (int d = 0; d < 3; ++d) mine.push_back(C.coef[static_cast<std::size_t>(d)](i, j, k));
+      }
+  std::vector<int> four(D->counts);
+  for (int& c : four) c *= 4;
+  std::vector<double> all;
+  m_comm.allgather(mine, four, all);
+  // -A (symmetric positive definite): diagonal D, off-diagonal -a_f; a
+  // solid cell (D = 0) becomes an identity row, its right-hand side is 0.
+  std::vector<Eigen::Triplet<double>> t;
+  const int stride[3] = {1, D->n[0], D->n[0] * D->n[1]};
+  for (std::size_t q = 0; q < D->order.size(); ++q) {
+    const int g = D->order[q];
+    const double diag = all[4 * q];
+    t.emplace_back(g, g, diag != 0.0 ? diag : 1.0);
+    const int idx[3] = {g % D->n[0], (g / D->n[0]) % D->n[1], g / (D->n[0] * D->n[1])};
+    for (int d = 0; d < 3; ++d) {
+      const double a = all[4 * q + 1 + static_cast<std::size_t>(d)];
+      if (a == 0.0) continue;
+      int nb;
+      if (idx[d] > 0) nb = g - stride[d];
+      else if (m_bc[static_cast<std::size_t>(d)][0] == PressureBc::periodic) nb = g + (D->n[static_cast<std::size_t>(d)] - 1) * stride[d];
+      else continue;  // domain boundary face (its coefficient is 0 anyway)
+      t.emplace_back(g, nb, -a);
+      t.emplace_back(nb, g, -a);
+    }
+  }
+  Eigen::SparseMatrix<double> M(N, N);
+  M.setFromTriplets(t.begin(), t.end());
+  D->ldlt.compute(M);
+  if (D->ldlt.info() != Eigen::Success) return;  // keep the CG
+  D->b.resize(N);
+  D->x.resize(N);
+  m_direct = std::move(D);
+}
+
+void MultigridPoisson::coarse_solve_direct(Level& L) {
+  CoarseDirect& D = *m_direct;
+  D.local.clear();
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) {
+      const double* R = L.r.data() + L.r.index(0, j, k);
+      D.local.insert(D.local.end(), R, R + L.n[0]);
+    }
+  m_comm.allgather(D.local, D.counts, D.all);
+  // A p = r  <=>  (-A) p = -r.
+  for (std::size_t q = 0; q < D.order.size(); ++q) D.b[D.order[q]] = -D.all[q];
+  D.x = D.ldlt.solve(D.b);
+  const auto& o = L.off;
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) {
+      double* P = L.p.data() + L.p.index(0, j, k);
+      const int g0 = o[0] + D.n[0] * (o[1] + j + D.n[1] * (o[2] + k));
+      for (int i = 0; i < L.n[0]; ++i) P[i] = D.x[g0 + i];
+    }
+  fill_ghosts(L, L.p);
 }
 
 void MultigridPoisson::build_coefficients(Level& L) {
@@ -395,6 +502,10 @@ void MultigridPoisson::remove_mean(Level& L, Field3& f) {
 }
 
 void MultigridPoisson::coarse_solve(Level& L) {
+  if (m_direct) {
+    coarse_solve_direct(L);
+    return;
+  }
   // Jacobi-preconditioned CG on A p = r (A is negative semi-definite: solve
   // -A p = -r).
   const auto& n = L.n;

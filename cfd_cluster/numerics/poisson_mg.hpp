@@ -21,12 +21,15 @@
 // restriction, trilinear (index-space) prolongation, coarse operators
 // rediscretised from summed open areas (each coarse level keeps the stretched
 // geometry and the blocked faces). An axis is coarsened while every rank's
-// count along it is even; the coarsest level is solved by Jacobi-
-// preconditioned conjugate gradients. With no Dirichlet face the problem is
-// singular: the right-hand side is projected onto mean zero and the mean of
-// p is removed.
+// count along it is even; the coarsest level is solved directly (sparse
+// Cholesky, LDL^T, of the whole coarsest operator, factored once on every
+// rank; each cycle all-gathers the coarse right-hand side), or by Jacobi-
+// preconditioned conjugate gradients where the problem is singular: with no
+// Dirichlet face the right-hand side is projected onto mean zero and the
+// mean of p is removed.
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "grid/block.hpp"
@@ -46,6 +49,10 @@ struct MgSettings {
   // Cycles as the preconditioner of flexible CG (true) or as a stationary
   // iteration (false).
   bool krylov = true;
+  // Coarsest level solved directly (sparse Cholesky of the whole coarsest
+  // operator, factored once, on every rank; one all-gather per cycle) where
+  // the problem is not singular, instead of Jacobi-CG.
+  bool coarse_direct = true;
 };
 
 struct PoissonResult {
@@ -59,6 +66,7 @@ class MultigridPoisson {
   MultigridPoisson(const Block& block, const MaskField& mask,
                    const std::array<std::array<PressureBc, 2>, 3>& bc, BlockComm& comm,
                    MgSettings settings = {});
+  ~MultigridPoisson();
 
   // Solves A p = rhs (owned cells of rhs are read; p is the initial guess and
   // the result, its ghosts filled on return). Stops at ||r|| <= rel_tol ||rhs||
@@ -73,6 +81,8 @@ class MultigridPoisson {
   const Field3& diagonal() const { return m_levels[0].diag; }
   int levels() const { return static_cast<int>(m_levels.size()); }
   bool singular() const { return m_singular; }
+  // True where the coarsest level is solved directly (MgSettings.coarse_direct).
+  bool coarse_direct() const { return m_direct != nullptr; }
   std::array<int, 3> level_cells(int l) const { return m_levels[static_cast<std::size_t>(l)].n; }
 
  private:
@@ -106,6 +116,8 @@ class MultigridPoisson {
   void vcycle(int l, bool zero_guess);
   void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
   void coarse_solve(Level& L);
+  void setup_coarse_direct();
+  void coarse_solve_direct(Level& L);
   void fill_ghosts(Level& L, Field3& f);
   double fluid_norm(const Level& L, const Field3& f) const;
   void remove_mean(Level& L, Field3& f);
@@ -124,6 +136,8 @@ class MultigridPoisson {
   struct Krylov { Field3 x, r, z, d, q; };
   Krylov m_krylov;
   Krylov m_coarse_cg;  // the coarsest level's CG vectors (its own layout)
+  struct CoarseDirect;  // the factored coarsest operator (poisson_mg.cpp)
+  std::unique_ptr<CoarseDirect> m_direct;
   std::vector<double> m_prolong_row;  // one coarse row with its ghosts (prolongation)
 };
 

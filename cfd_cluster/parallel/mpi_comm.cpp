@@ -149,4 +149,18 @@ void MpiComm::sum_in_place(std::span<double> v) {
   MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM, m_cart);
 }
 
+void MpiComm::allgather(std::span<const double> local, std::span<const int> counts, std::vector<double>& all) {
+  if (static_cast<int>(counts.size()) != m_size || counts[static_cast<std::size_t>(m_rank)] != static_cast<int>(local.size()))
+    throw std::invalid_argument("MpiComm::allgather: counts do not match the ranks or this rank's values");
+  m_displs.resize(counts.size());
+  int total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    m_displs[r] = total;
+    total += counts[r];
+  }
+  all.resize(static_cast<std::size_t>(total));
+  MPI_Allgatherv(local.data(), static_cast<int>(local.size()), MPI_DOUBLE, all.data(), counts.data(), m_displs.data(),
+                 MPI_DOUBLE, m_cart);
+}
+
 }  // namespace pilcfd::cfd

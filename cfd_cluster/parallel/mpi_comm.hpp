@@ -30,6 +30,7 @@ class MpiComm final : public BlockComm {
   double max(double v) override;
   long long sum(long long v) override;
   void sum_in_place(std::span<double> values) override;
+  void allgather(std::span<const double> local, std::span<const int> counts, std::vector<double>& all) override;
   int rank() const override { return m_rank; }
   int size() const override { return m_size; }
 
@@ -48,6 +49,7 @@ class MpiComm final : public BlockComm {
   std::array<bool, 3> m_periodic{};
   std::array<std::array<int, 2>, 3> m_nb{};
   std::vector<double> m_send[2], m_recv[2];
+  std::vector<int> m_displs;  // allgather displacements
   std::vector<unsigned char> m_bsend[2], m_brecv[2];
   double m_halo_s = 0.0;
 };

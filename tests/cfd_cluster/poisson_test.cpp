@@ -1,6 +1,6 @@
 // Poisson multigrid: second order on a manufactured solution on a stretched
 // grid, mesh-independent convergence, singular (all-Neumann) case with
-// blocked cells.
+// blocked cells, direct coarsest-level solve against the CG one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -107,4 +107,49 @@ TEST(PoissonMultigrid, SingularNeumannWithBlockedCellsConverges) {
     EXPECT_LE(r.rel_residual, 1e-10) << (krylov ? "fcg" : "vcycle");
     EXPECT_LE(r.cycles, 40) << (krylov ? "fcg" : "vcycle");
   }
+}
+
+// The coarsest level solved directly (sparse Cholesky) and by Jacobi-CG give
+// the same solution, with blocked cells that make whole coarse cells solid, a
+// periodic axis and Dirichlet faces; the direct solve needs no more cycles.
+TEST(PoissonMultigrid, DirectCoarseSolveMatchesCg) {
+  const int n = 24;
+  const Block b = t::serial_block({t::uniform_faces(0, 3, n), t::smooth_stretched_faces(0, 1, n, 0.3), t::uniform_faces(0, 1, n)}, 1);
+  MaskField mask(n, n, n, 1);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 16; ++i) mask(i, j, k) = kSolidNoSlip;
+  SerialComm comm({true, false, false});
+  std::array<std::array<PressureBc, 2>, 3> bc{};
+  bc[0] = {PressureBc::periodic, PressureBc::periodic};
+  bc[1] = {PressureBc::neumann, PressureBc::dirichlet};
+  bc[2] = {PressureBc::dirichlet, PressureBc::neumann};
+  Field3 rhs(n, n, n, 1);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) rhs(i, j, k) = mask(i, j, k) == kFluid ? std::sin(0.7 * i + 1.3 * j) + 0.05 * k : 0.0;
+  Field3 p[2] = {Field3(n, n, n, 1), Field3(n, n, n, 1)};
+  int cycles[2] = {0, 0};
+  for (int direct = 0; direct < 2; ++direct) {
+    MgSettings ms;
+    ms.coarse_direct = direct == 1;
+    MultigridPoisson mg(b, mask, bc, comm, ms);
+    EXPECT_EQ(mg.coarse_direct(), direct == 1);
+    EXPECT_EQ(mg.level_cells(mg.levels() - 1), (std::array<int, 3>{3, 3, 3}));
+    const auto r = mg.solve(p[direct], rhs, 1e-11, 60);
+    EXPECT_LE(r.rel_residual, 1e-11);
+    cycles[direct] = r.cycles;
+  }
+  double diff = 0.0, scale = 0.0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        diff = std::max(diff, std::fabs(p[0](i, j, k) - p[1](i, j, k)));
+        scale = std::max(scale, std::fabs(p[1](i, j, k)));
+      }
+  std::printf("direct vs CG coarse solve: max |dp| / max |p| = %.2e, cycles %d (CG) %d (direct)\n", diff / scale, cycles[0],
+              cycles[1]);
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LE(diff, 1e-8 * scale);
+  EXPECT_LE(cycles[1], cycles[0]);
 }
