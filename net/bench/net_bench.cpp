@@ -9,6 +9,7 @@
 // measured in alternating blocks so drift on a busy machine hits both alike.
 #include <dds/dds.h>
 #include <sys/wait.h>
+#include <csignal>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -25,6 +26,13 @@ using namespace pilcfd;
 using namespace std::chrono_literals;
 
 namespace {
+
+// Sends of one round trip before the bench gives up (best-effort topics may
+// drop a sample).
+constexpr int kSends = 4;
+// Set by SIGTERM in an echo process.
+volatile std::sig_atomic_t g_stop = 0;
+
 
 constexpr std::size_t k_large_points = 11000;
 constexpr std::size_t k_large_queries = 600;
@@ -105,19 +113,27 @@ class NetPinger {
       throw std::runtime_error("net ping-pong: echo process not matched within 10 s");
     }
   }
-  // One round trip, us.
+  // One round trip, us, from the last send. The topics are best effort: a
+  // ping or its echo that does not come back within 1 s is counted as lost
+  // and sent again (up to kSends times); after a resend, late echoes are
+  // drained so they cannot stand in for the next round trip.
   double once() {
-    auto t0 = m_clock.now();
-    m_writer.write(m_sample, net::Nanoseconds{0});
-    std::size_t got = 0;
-    while (got == 0) {
-      if (!m_reader.wait(2s)) {
-        throw std::runtime_error("net ping-pong: no echo within 2 s");
+    for (int send = 1;; ++send) {
+      auto t0 = m_clock.now();
+      m_writer.write(m_sample, net::Nanoseconds{0});
+      std::size_t got = 0;
+      while (got == 0 && m_reader.wait(1s)) got = m_reader.take([](const T&) {});
+      if (got > 0) {
+        const double us = std::chrono::duration<double, std::micro>(m_clock.now() - t0).count();
+        if (send > 1)
+          while (m_reader.wait(100ms)) m_reader.take([](const T&) {});
+        return us;
       }
-      got = m_reader.take([](const T&) {});
+      ++m_lost;
+      if (send == kSends) throw std::runtime_error("net ping-pong: no echo to " + std::to_string(kSends) + " sends, 1 s each");
     }
-    return std::chrono::duration<double, std::micro>(m_clock.now() - t0).count();
   }
+  std::size_t lost() const { return m_lost; }
 
  private:
   net::SteadyClock m_clock;
@@ -126,6 +142,7 @@ class NetPinger {
   net::Reader<T> m_reader;
   Payload m_payload;
   T m_sample{};
+  std::size_t m_lost = 0;
 };
 
 template <class T>
@@ -135,9 +152,11 @@ void net_echo(net::Participant& p, const std::string& c, std::size_t count) {
   net::Reader<T> reader(p, ping);
   net::Writer<T> writer(p, pong, clock);
   std::size_t echoed = 0;
-  while (echoed < count) {
-    if (!reader.wait(10s)) return;
+  auto idle = clock.now();
+  while (echoed < count && !g_stop && clock.now() - idle < 10s) {
+    if (!reader.wait(100ms)) continue;
     echoed += reader.take([&](const T& s) { writer.forward(s); });
+    idle = clock.now();
   }
 }
 
@@ -188,38 +207,59 @@ class RawPinger {
   ~RawPinger() { dds_delete(m_e.participant); }
   RawPinger(const RawPinger&) = delete;
   RawPinger& operator=(const RawPinger&) = delete;
+  // As NetPinger::once.
   double once() {
-    auto t0 = m_clock.now();
-    dds_write(m_e.writer, &m_sample);
+    for (int send = 1;; ++send) {
+      auto t0 = m_clock.now();
+      dds_write(m_e.writer, &m_sample);
+      if (take_one(DDS_SECS(1))) {
+        const double us = std::chrono::duration<double, std::micro>(m_clock.now() - t0).count();
+        if (send > 1)
+          while (take_one(DDS_MSECS(100))) {
+          }
+        return us;
+      }
+      ++m_lost;
+      if (send == kSends) throw std::runtime_error("raw ping-pong: no echo to " + std::to_string(kSends) + " sends, 1 s each");
+    }
+  }
+  std::size_t lost() const { return m_lost; }
+
+ private:
+  // Waits up to `timeout` for one valid sample and takes it.
+  bool take_one(dds_duration_t timeout) {
+    const dds_time_t end = dds_time() + timeout;
     for (;;) {
+      const dds_duration_t left = end - dds_time();
       dds_attach_t xs[1];
-      if (dds_waitset_wait(m_e.waitset, xs, 1, DDS_SECS(2)) <= 0) throw std::runtime_error("raw ping-pong: no echo");
+      if (left <= 0 || dds_waitset_wait(m_e.waitset, xs, 1, left) <= 0) return false;
       void* buf[1] = {nullptr};
       dds_sample_info_t info[1];
       dds_return_t n = dds_take(m_e.reader, buf, info, 1, 1);
       if (n > 0) {
-        bool valid = info[0].valid_data;
+        const bool valid = info[0].valid_data;
         dds_return_loan(m_e.reader, buf, n);
-        if (valid) break;
+        if (valid) return true;
       }
     }
-    return std::chrono::duration<double, std::micro>(m_clock.now() - t0).count();
   }
 
- private:
   net::SteadyClock m_clock;
   RawEntities m_e;
   Payload m_payload;
   T m_sample{};
+  std::size_t m_lost = 0;
 };
 
 template <class T>
 void raw_echo(const std::string& c, std::size_t count, unsigned domain) {
   RawEntities e = raw_create<T>(false, c, domain);
   std::size_t echoed = 0;
-  while (echoed < count) {
+  dds_time_t idle = dds_time();
+  while (echoed < count && !g_stop && dds_time() - idle < DDS_SECS(10)) {
     dds_attach_t xs[1];
-    if (dds_waitset_wait(e.waitset, xs, 1, DDS_SECS(10)) <= 0) break;
+    if (dds_waitset_wait(e.waitset, xs, 1, DDS_MSECS(100)) <= 0) continue;
+    idle = dds_time();
     void* buf[8] = {nullptr};
     dds_sample_info_t info[8];
     dds_return_t n = dds_take(e.reader, buf, info, 8, 8);
@@ -262,6 +302,7 @@ std::size_t iterations_for(const std::string& c, std::size_t small, std::size_t 
 }
 
 int run_echo(const std::string& c, bool raw, std::size_t count) {
+  std::signal(SIGTERM, [](int) { g_stop = 1; });
   net::Participant p("pilcfd-net-bench/echo");  // sets up the domain configuration for raw too
   dispatch(c, [&](auto tag) {
     using T = decltype(tag);
@@ -271,16 +312,31 @@ int run_echo(const std::string& c, bool raw, std::size_t count) {
   return 0;
 }
 
-pid_t spawn_echo(const std::string& c, bool raw, std::size_t count) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    std::string n = std::to_string(count);
-    execl("/proc/self/exe", "pilcfd-net-bench", "--role", raw ? "raw-echo" : "net-echo", "--case", c.c_str(),
-          "--count", n.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+// The echo process of one block: echoes up to `count` samples (resends
+// included), stops on SIGTERM or after 10 s without a ping. The guard stops
+// and reaps it at the end of the block, also when the block throws.
+class EchoChild {
+ public:
+  EchoChild(const std::string& c, bool raw, std::size_t count) {
+    m_pid = fork();
+    if (m_pid == 0) {
+      std::string n = std::to_string(count);
+      execl("/proc/self/exe", "pilcfd-net-bench", "--role", raw ? "raw-echo" : "net-echo", "--case", c.c_str(),
+            "--count", n.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    if (m_pid < 0) throw std::runtime_error("fork failed for the echo process");
   }
-  return pid;
-}
+  ~EchoChild() {
+    kill(m_pid, SIGTERM);
+    waitpid(m_pid, nullptr, 0);
+  }
+  EchoChild(const EchoChild&) = delete;
+  EchoChild& operator=(const EchoChild&) = delete;
+
+ private:
+  pid_t m_pid = -1;
+};
 
 }  // namespace
 
@@ -320,43 +376,46 @@ int main(int argc, char** argv) {
       std::size_t per_block = std::max<std::size_t>(n / blocks, 5);
       std::size_t warmup = 20;
       std::vector<double> net_us, raw_us;
+      std::size_t net_lost = 0, raw_lost = 0;  // round trips resent
       dispatch(c.name, [&](auto tag) {
         using T = decltype(tag);
         for (std::size_t b = 0; b < (c.compare_raw ? blocks : 1); ++b) {
           std::size_t todo = c.compare_raw ? per_block : n;
           {
-            pid_t echo = spawn_echo(c.name, false, todo + warmup);
+            EchoChild echo(c.name, false, 2 * (todo + warmup));
             NetPinger<T> pinger(p, c.name);
             for (std::size_t i = 0; i < warmup; ++i) pinger.once();
             for (std::size_t i = 0; i < todo; ++i) net_us.push_back(pinger.once());
-            waitpid(echo, nullptr, 0);
+            net_lost += pinger.lost();
           }
           if (c.compare_raw) {
-            pid_t echo = spawn_echo(c.name, true, todo + warmup);
+            EchoChild echo(c.name, true, 2 * (todo + warmup));
             RawPinger<T> pinger(c.name, p.domain_id());
             for (std::size_t i = 0; i < warmup; ++i) pinger.once();
             for (std::size_t i = 0; i < todo; ++i) raw_us.push_back(pinger.once());
-            waitpid(echo, nullptr, 0);
+            raw_lost += pinger.lost();
           }
         }
       });
       nlohmann::json j;
       Stats ns = stats_of(net_us);
       j["net"] = to_json(ns);
+      j["net"]["lost"] = net_lost;
       if (c.compare_raw) {
         Stats rs = stats_of(raw_us);
         j["raw"] = to_json(rs);
+        j["raw"]["lost"] = raw_lost;
         j["ratio_p50"] = ns.p50_us / rs.p50_us;
         j["ratio_p99"] = ns.p99_us / rs.p99_us;
       }
       out["topics"][c.name] = j;
       if (!json) {
-        std::printf("%-14s net  p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%zu round trips)\n", c.name.c_str(),
-                    ns.p50_us, ns.p99_us, ns.max_us, ns.n);
+        std::printf("%-14s net  p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%zu round trips, %zu resent)\n", c.name.c_str(),
+                    ns.p50_us, ns.p99_us, ns.max_us, ns.n, net_lost);
         if (c.compare_raw) {
           Stats rs = stats_of(raw_us);
-          std::printf("%-14s raw  p50 %8.1f us  p99 %8.1f us  max %8.1f us  -> wrapper/raw p50 %.3f\n", "",
-                      rs.p50_us, rs.p99_us, rs.max_us, ns.p50_us / rs.p50_us);
+          std::printf("%-14s raw  p50 %8.1f us  p99 %8.1f us  max %8.1f us  (%zu resent) -> wrapper/raw p50 %.3f\n", "",
+                      rs.p50_us, rs.p99_us, rs.max_us, raw_lost, ns.p50_us / rs.p50_us);
         }
         std::fflush(stdout);
       }
