@@ -9,11 +9,11 @@
 // measured in alternating blocks so drift on a busy machine hits both alike.
 #include <dds/dds.h>
 #include <sys/wait.h>
-#include <csignal>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -100,6 +100,28 @@ nlohmann::json to_json(const Stats& s) {
   return {{"p50_us", s.p50_us}, {"p99_us", s.p99_us}, {"max_us", s.max_us}, {"samples", s.n}};
 }
 
+// One round trip, us, from the last send: send(), then receive(timeout)
+// until it reports a valid echo. The topics are best effort: a ping or its
+// echo that does not come back within 1 s is counted in `lost` and sent
+// again (up to kSends times); after a resend, late echoes are drained so
+// they cannot stand in for the next round trip.
+template <class Send, class Receive>
+double round_trip(const net::SteadyClock& clock, Send&& send, Receive&& receive, std::size_t& lost, const char* what) {
+  for (int n = 1;; ++n) {
+    const auto t0 = clock.now();
+    send();
+    if (receive(std::chrono::milliseconds(1000))) {
+      const double us = std::chrono::duration<double, std::micro>(clock.now() - t0).count();
+      if (n > 1)
+        while (receive(std::chrono::milliseconds(100))) {
+        }
+      return us;
+    }
+    ++lost;
+    if (n == kSends) throw std::runtime_error(std::string(what) + ": no echo to " + std::to_string(kSends) + " sends, 1 s each");
+  }
+}
+
 // ---- through the net layer -------------------------------------------------
 
 template <class T>
@@ -113,25 +135,16 @@ class NetPinger {
       throw std::runtime_error("net ping-pong: echo process not matched within 10 s");
     }
   }
-  // One round trip, us, from the last send. The topics are best effort: a
-  // ping or its echo that does not come back within 1 s is counted as lost
-  // and sent again (up to kSends times); after a resend, late echoes are
-  // drained so they cannot stand in for the next round trip.
+  // One round trip, us (see round_trip).
   double once() {
-    for (int send = 1;; ++send) {
-      auto t0 = m_clock.now();
-      m_writer.write(m_sample, net::Nanoseconds{0});
-      std::size_t got = 0;
-      while (got == 0 && m_reader.wait(1s)) got = m_reader.take([](const T&) {});
-      if (got > 0) {
-        const double us = std::chrono::duration<double, std::micro>(m_clock.now() - t0).count();
-        if (send > 1)
-          while (m_reader.wait(100ms)) m_reader.take([](const T&) {});
-        return us;
-      }
-      ++m_lost;
-      if (send == kSends) throw std::runtime_error("net ping-pong: no echo to " + std::to_string(kSends) + " sends, 1 s each");
-    }
+    return round_trip(
+        m_clock, [&] { m_writer.write(m_sample, net::Nanoseconds{0}); },
+        [&](std::chrono::milliseconds timeout) {
+          std::size_t got = 0;
+          while (got == 0 && m_reader.wait(timeout)) got = m_reader.take([](const T&) {});
+          return got > 0;
+        },
+        m_lost, "net ping-pong");
   }
   std::size_t lost() const { return m_lost; }
 
@@ -207,21 +220,12 @@ class RawPinger {
   ~RawPinger() { dds_delete(m_e.participant); }
   RawPinger(const RawPinger&) = delete;
   RawPinger& operator=(const RawPinger&) = delete;
-  // As NetPinger::once.
+  // One round trip, us (see round_trip).
   double once() {
-    for (int send = 1;; ++send) {
-      auto t0 = m_clock.now();
-      dds_write(m_e.writer, &m_sample);
-      if (take_one(DDS_SECS(1))) {
-        const double us = std::chrono::duration<double, std::micro>(m_clock.now() - t0).count();
-        if (send > 1)
-          while (take_one(DDS_MSECS(100))) {
-          }
-        return us;
-      }
-      ++m_lost;
-      if (send == kSends) throw std::runtime_error("raw ping-pong: no echo to " + std::to_string(kSends) + " sends, 1 s each");
-    }
+    return round_trip(
+        m_clock, [&] { dds_write(m_e.writer, &m_sample); },
+        [&](std::chrono::milliseconds timeout) { return take_one(DDS_MSECS(timeout.count())); }, m_lost,
+        "raw ping-pong");
   }
   std::size_t lost() const { return m_lost; }
 
