@@ -15,6 +15,10 @@ PressureBc pressure_bc(BoundaryKind k) {
   }
 }
 
+// The grid row (j, k, ghosts included) that holds a Field3 location: its
+// index divided by the row stride.
+std::size_t grid_row(const Field3& f, std::size_t index) { return index / static_cast<std::size_t>(f.stride(1)); }
+
 }  // namespace
 
 FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundaries bc,
@@ -39,7 +43,7 @@ FlowSolver::FlowSolver(Block block, BlockComm& comm, MaskField mask, FlowBoundar
     m_u0[cu] = Field3(nx, ny, nz, g);
     m_unew[cu] = Field3(nx, ny, nz, g);
     m_f[cu] = Field3(nx, ny, nz, g);
-    m_force_row[cu].assign(m_f[cu].size() / static_cast<std::size_t>(m_f[cu].stride(1)), 0);
+    m_force_row[cu].assign(grid_row(m_f[cu], m_f[cu].size()), 0);
   }
   m_p = Field3(nx, ny, nz, 1);
   m_div = Field3(nx, ny, nz, 1);
@@ -183,7 +187,7 @@ int FlowSolver::face_hi(int c) const {
 void FlowSolver::add_force(int c, int i, int j, int k, double f_N) {
   const auto cu = static_cast<std::size_t>(c);
   Field3& f = m_f[cu];
-  const std::size_t row = f.index(0, j, k) / static_cast<std::size_t>(f.stride(1));
+  const std::size_t row = grid_row(f, f.index(0, j, k));
   if (!m_force_row[cu][row]) {
     m_force_row[cu][row] = 1;
     m_force_rows[cu].push_back(f.index(-kGhost, j, k));
@@ -197,7 +201,7 @@ void FlowSolver::clear_forces() {
     const auto sx = static_cast<std::size_t>(m_f[c].stride(1));
     for (std::size_t b : m_force_rows[c]) {
       std::fill(F + b, F + b + sx, 0.0);
-      m_force_row[c][b / sx] = 0;
+      m_force_row[c][grid_row(m_f[c], b)] = 0;
     }
     m_force_rows[c].clear();
   }
@@ -222,10 +226,9 @@ void FlowSolver::apply_boundary(int d) {
       const bool normal = c == d;
       const int b = normal ? (s == 0 ? 0 : n) : (s == 0 ? 0 : n - 1);
       const int mmax = normal ? g : (s == 0 ? g : g + 1);
-      // One "line" per point of the boundary plane: along x in rows of
-      // length `len` where the plane contains x, single points otherwise.
-      // `len` boundary points from f, `st` apart: along x (contiguous)
-      // where the plane contains x, along y (stride sy) for the x planes.
+      // One "line" of `len` boundary points from f, `st` apart: along x
+      // (contiguous) where the plane contains x, along y (stride sy) for
+      // the x planes.
       auto line = [&](std::size_t f, int len, std::ptrdiff_t st) {
         const auto at = [&](double* base, int i) -> double& { return base[i * st]; };
         if (normal) {
@@ -451,7 +454,7 @@ void FlowSolver::momentum_component(double ka, double kb, double dt, bool first_
       // projection): - pressure_dt (p_c - p_c-1) / centre distance.
       const double* Pr = m_p.data() + m_p.index(0, j, k);
       const double igc = C == 1 ? m_inv_dxc[1][static_cast<std::size_t>(j + g)] : C == 2 ? m_inv_dxc[2][static_cast<std::size_t>(k + g)] : 0.0;
-      const bool forced = force_row[b / static_cast<std::size_t>(s1)] != 0;
+      const bool forced = force_row[grid_row(uc, b)] != 0;
       UpdateRow ur{Q + b, U0 + b, Fsrc + b, act + b, Pr, Pr - m_p.stride(C), ih0.data() + g, m_inv_dxc[0].data() + g,
                    fx, fy0, fy1, fzl, fz1, Unew + b};
       (forced ? update_forced : update)(ur, lo[0], hi[0], ka, kb, dt, pressure_dt, w, ihy, ihz, igc);

@@ -143,7 +143,6 @@ MultigridPoisson::~MultigridPoisson() = default;
 struct MultigridPoisson::CoarseDirect {
   std::array<int, 3> n{};                   // global cells of the coarsest level
   std::vector<int> counts;                  // cells per rank
-  std::vector<std::array<int, 6>> boxes;    // per rank: offset, local count
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   std::vector<double> local, all;
   Eigen::VectorXd b, x;
@@ -163,15 +162,13 @@ void MultigridPoisson::setup_coarse_direct() {
   std::vector<int> six(static_cast<std::size_t>(ranks), 6);
   std::vector<double> boxes;
   m_comm.allgather(box, six, boxes);
-  D->boxes.resize(static_cast<std::size_t>(ranks));
+  // Per rank: its cell count, and the global index of each of its cells in
+  // the order it sends them.
   D->counts.resize(static_cast<std::size_t>(ranks));
   for (int r = 0; r < ranks; ++r) {
-    auto& bx = D->boxes[static_cast<std::size_t>(r)];
-    for (int q = 0; q < 6; ++q) bx[static_cast<std::size_t>(q)] = static_cast<int>(boxes[static_cast<std::size_t>(6 * r + q)]);
+    int bx[6];
+    for (int q = 0; q < 6; ++q) bx[q] = static_cast<int>(boxes[static_cast<std::size_t>(6 * r + q)]);
     D->counts[static_cast<std::size_t>(r)] = bx[3] * bx[4] * bx[5];
-  }
-  for (int r = 0; r < ranks; ++r) {
-    const auto& bx = D->boxes[static_cast<std::size_t>(r)];
     for (int k = 0; k < bx[5]; ++k)
       for (int j = 0; j < bx[4]; ++j)
         for (int i = 0; i < bx[3]; ++i)
@@ -611,7 +608,7 @@ void MultigridPoisson::vcycle(int l, bool zero_guess) {
       const double* iD = L.inv_diag.data() + L.inv_diag.index(0, j, k);
       // The y-z interpolated coarse row t (coarse ghosts included), then
       // along x: 3/4 the nearer, 1/4 the farther coarse value. Solid cells
-      // take no correction (fluid flag as a factor, so the loop vectorises).
+      // take no correction (a select on the diagonal, so the loop vectorises).
       double* t = m_prolong_row.data() + 1;
 #pragma GCC ivdep
       for (int I = -1; I <= C.n[0]; ++I) {
