@@ -80,6 +80,7 @@ MultigridPoisson::MultigridPoisson(const Block& block, const MaskField& mask,
   }
   m_levels.push_back(std::move(L0));
   build_coefficients(m_levels.back());
+  m_levels.back().omega = m_settings.omega;
 
   double dirichlet = 0.0;
   for (int d = 0; d < 3; ++d)
@@ -424,105 +425,174 @@ void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out)
 // solid cells) and the return value is the local sum of out^2 (the fluid
 // 2-norm squared, since solid cells hold 0).
 template <bool kSep, bool kResidual>
-double MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) {
+double MultigridPoisson::apply_row(const Level& L, const double* P, double* O, int j, int k) {
   const auto& n = L.n;
-  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
-  const double* P = p.data();
-  const double* cx = L.coef[0].data();
-  const double* cy = L.coef[1].data();
-  const double* cz = L.coef[2].data();
-  const double* D = L.diag.data();
-  const double* iD = L.inv_diag.data();
-  const double* R = L.r.data();
-  double* O = out.data();
+  const std::ptrdiff_t sy = L.p.stride(1), sz = L.p.stride(2);
+  const std::size_t b = L.p.index(0, j, k);
+  P += b;
+  O += b;
+  const double* cx = L.coef[0].data() + b;
+  const double* cy = L.coef[1].data() + b;
+  const double* cz = L.coef[2].data() + b;
+  const double* D = L.diag.data() + b;
+  const double* iD = L.inv_diag.data() + b;
+  const double* R = L.r.data() + b;
   const double* wx = L.w[0].data() + 1;
   const double* gx = L.gi[0].data() + 1;
+  const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
+  const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
+  const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
+  const double ayz = wy * wz;
   double sum = 0.0;
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j) {
-      const std::size_t b = p.index(0, j, k);
-      const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
-      const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
-      const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
-      const double ayz = wy * wz;
-      for (int i = 0; i < n[0]; ++i) {
-        const std::size_t c = b + static_cast<std::size_t>(i);
-        double ap;
-        if constexpr (kSep) {
-          ap = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
-               wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz])) - D[c] * P[c];
-        } else {
-          ap = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
-               cz[c] * P[c - sz] + cz[c + sz] * P[c + sz] - D[c] * P[c];
-        }
-        if constexpr (kResidual) {
-          const double v = iD[c] != 0.0 ? R[c] - ap : 0.0;
-          O[c] = v;
-          sum += v * v;
-        } else {
-          O[c] = ap;
-        }
-      }
+  for (int i = 0; i < n[0]; ++i) {
+    double ap;
+    if constexpr (kSep) {
+      ap = ayz * (gx[i] * P[i - 1] + gx[i + 1] * P[i + 1]) +
+           wx[i] * (wz * (gy0 * P[i - sy] + gy1 * P[i + sy]) + wy * (gz0 * P[i - sz] + gz1 * P[i + sz])) - D[i] * P[i];
+    } else {
+      ap = cx[i] * P[i - 1] + cx[i + 1] * P[i + 1] + cy[i] * P[i - sy] + cy[i + sy] * P[i + sy] + cz[i] * P[i - sz] +
+           cz[i + sz] * P[i + sz] - D[i] * P[i];
     }
+    if constexpr (kResidual) {
+      const double v = iD[i] != 0.0 ? R[i] - ap : 0.0;
+      O[i] = v;
+      sum += v * v;
+    } else {
+      O[i] = ap;
+    }
+  }
+  return sum;
+}
+
+template <bool kSep, bool kResidual>
+double MultigridPoisson::apply_impl(const Level& L, const Field3& p, Field3& out) {
+  double sum = 0.0;
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) sum += apply_row<kSep, kResidual>(L, p.data(), out.data(), j, k);
   return sum;
 }
 
 void MultigridPoisson::apply(const Field3& p, Field3& out) const { apply_level(m_levels[0], p, out); }
 
-void MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess) {
-  if (L.separable) smooth_impl<true>(L, sweeps, zero_guess);
-  else smooth_impl<false>(L, sweeps, zero_guess);
+template <bool kSep>
+void MultigridPoisson::relax_row(const Level& L, double* P, int j, int k, int colour, bool from_zero) {
+  const auto& n = L.n;
+  const std::ptrdiff_t sy = L.p.stride(1), sz = L.p.stride(2);
+  const std::size_t b = L.p.index(0, j, k);
+  P += b;
+  const double* cx = L.coef[0].data() + b;
+  const double* cy = L.coef[1].data() + b;
+  const double* cz = L.coef[2].data() + b;
+  const double* iD = L.inv_diag.data() + b;
+  const double* R = L.r.data() + b;
+  const double* wx = L.w[0].data() + 1;
+  const double* gx = L.gi[0].data() + 1;
+  const int parity = (L.off[0] + L.off[1] + j + L.off[2] + k + colour) & 1;
+  if (from_zero) {
+    // From p = 0 the first colour's neighbours are all zero: p need not be
+    // cleared, and the second colour reads only the first (its six
+    // neighbours have the other parity).
+    const double omega = L.omega;
+    for (int i = parity; i < n[0]; i += 2) P[i] = omega * ((0.0 - R[i]) * iD[i]);
+    return;
+  }
+  const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
+  const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
+  const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
+  const double ayz = wy * wz;
+  const double omega = L.omega;
+  for (int i = parity; i < n[0]; i += 2) {
+    double nb;
+    if constexpr (kSep) {
+      nb = ayz * (gx[i] * P[i - 1] + gx[i + 1] * P[i + 1]) +
+           wx[i] * (wz * (gy0 * P[i - sy] + gy1 * P[i + sy]) + wy * (gz0 * P[i - sz] + gz1 * P[i + sz]));
+    } else {
+      nb = cx[i] * P[i - 1] + cx[i + 1] * P[i + 1] + cy[i] * P[i - sy] + cy[i + sy] * P[i + sy] + cz[i] * P[i - sz] +
+           cz[i + sz] * P[i + sz];
+    }
+    if (omega == 1.0) P[i] = (nb - R[i]) * iD[i];
+    else P[i] += omega * ((nb - R[i]) * iD[i] - P[i]);
+  }
+}
+
+bool MultigridPoisson::can_fuse(const Level& L) const {
+  // Ghosts along x and z are read only through zero coefficients where
+  // those faces are physical; a halo there (a neighbour rank, or a periodic
+  // wrap) would have to be refreshed between the colours.
+  return m_settings.fused_smoother && L.n[2] >= 1 && m_physical[0][0] && m_physical[0][1] && m_physical[2][0] &&
+         m_physical[2][1];
+}
+
+double MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess, bool with_residual) {
+  if (sweeps <= 0) return with_residual ? residual(L, L.p, L.res) : 0.0;
+  if (can_fuse(L)) {
+    double sum = 0.0;
+    for (int s = 0; s < sweeps; ++s) {
+      const bool last = s + 1 == sweeps;
+      sum = L.separable ? smooth_fused<true>(L, zero_guess && s == 0, with_residual && last)
+                        : smooth_fused<false>(L, zero_guess && s == 0, with_residual && last);
+    }
+    return sum;
+  }
+  if (L.separable) smooth_two_pass<true>(L, sweeps, zero_guess);
+  else smooth_two_pass<false>(L, sweeps, zero_guess);
+  return with_residual ? residual(L, L.p, L.res) : 0.0;
 }
 
 template <bool kSep>
-void MultigridPoisson::smooth_impl(Level& L, int sweeps, bool zero_guess) {
-  const auto& n = L.n;
-  Field3& p = L.p;
-  const std::ptrdiff_t sy = p.stride(1), sz = p.stride(2);
-  const double* cx = L.coef[0].data();
-  const double* cy = L.coef[1].data();
-  const double* cz = L.coef[2].data();
-  const double* iD = L.inv_diag.data();
-  const double* R = L.r.data();
-  const double* wx = L.w[0].data() + 1;
-  const double* gx = L.gi[0].data() + 1;
-  for (int s = 0; s < sweeps; ++s) {
+void MultigridPoisson::smooth_two_pass(Level& L, int sweeps, bool zero_guess) {
+  for (int s = 0; s < sweeps; ++s)
     for (int colour = 0; colour < 2; ++colour) {
-      double* P = p.data();
-      for (int k = 0; k < n[2]; ++k)
-        for (int j = 0; j < n[1]; ++j) {
-          const std::size_t b = p.index(0, j, k);
-          const int parity = (L.off[0] + L.off[1] + j + L.off[2] + k + colour) & 1;
-          const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
-          const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
-          const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
-          const double ayz = wy * wz;
-          if (zero_guess && s == 0 && colour == 0) {
-            // From p = 0 the first colour's neighbours are all zero: p
-            // need not be cleared, and the second colour reads only the
-            // first (its six neighbours have the other parity).
-            for (int i = parity; i < n[0]; i += 2) {
-              const std::size_t c = b + static_cast<std::size_t>(i);
-              P[c] = (0.0 - R[c]) * iD[c];
-            }
-            continue;
-          }
-          for (int i = parity; i < n[0]; i += 2) {
-            const std::size_t c = b + static_cast<std::size_t>(i);
-            double nb;
-            if constexpr (kSep) {
-              nb = ayz * (gx[i] * P[c - 1] + gx[i + 1] * P[c + 1]) +
-                   wx[i] * (wz * (gy0 * P[c - sy] + gy1 * P[c + sy]) + wy * (gz0 * P[c - sz] + gz1 * P[c + sz]));
-            } else {
-              nb = cx[c] * P[c - 1] + cx[c + 1] * P[c + 1] + cy[c] * P[c - sy] + cy[c + sy] * P[c + sy] +
-                   cz[c] * P[c - sz] + cz[c + sz] * P[c + sz];
-            }
-            P[c] = (nb - R[c]) * iD[c];
-          }
-        }
-      fill_ghosts(L, p);
+      const bool from_zero = zero_guess && s == 0 && colour == 0;
+      for (int k = 0; k < L.n[2]; ++k)
+        for (int j = 0; j < L.n[1]; ++j) relax_row<kSep>(L, L.p.data(), j, k, colour, from_zero);
+      fill_ghosts(L, L.p);
     }
+}
+
+// One red-black sweep as a single pass along z. Step m relaxes the red cells
+// of plane m, then the black cells of plane m - 1 (their red neighbours in
+// planes m - 2 .. m are new, as in the two-pass sweep, and the red cells of
+// plane m read only black cells not yet relaxed), then, when asked, the
+// residual of plane m - 2 (every neighbour final). Each cell gets the same
+// update from the same values as in the two-pass sweep (cells of one colour
+// are independent), so the result is bitwise the same; the planes in flight
+// stay in cache, so the level is read once instead of twice. A row beside a
+// y halo reads red values of the neighbour rank: its black cells wait until
+// the pass ends and the halo is exchanged, and so do the residual rows next
+// to them.
+template <bool kSep>
+double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_residual) {
+  const int ny = L.n[1], nz = L.n[2];
+  const bool halo_lo = !m_physical[1][0], halo_hi = !m_physical[1][1];
+  auto late_black = [&](int j) { return (halo_lo && j == 0) || (halo_hi && j == ny - 1); };
+  auto late_residual = [&](int j) {
+    return late_black(j) || (j > 0 && late_black(j - 1)) || (j + 1 < ny && late_black(j + 1));
+  };
+  double* P = L.p.data();
+  double* O = L.res.data();
+  double sum = 0.0;
+  for (int m = 0; m < nz + 2; ++m) {
+    if (m < nz)
+      for (int j = 0; j < ny; ++j) relax_row<kSep>(L, P, j, m, 0, zero_guess);
+    if (m >= 1 && m - 1 < nz)
+      for (int j = 0; j < ny; ++j)
+        if (!late_black(j)) relax_row<kSep>(L, P, j, m - 1, 1, false);
+    if (with_residual && m >= 2)
+      for (int j = 0; j < ny; ++j)
+        if (!late_residual(j)) sum += apply_row<kSep, true>(L, P, O, j, m - 2);
   }
+  fill_ghosts(L, L.p);
+  if (!halo_lo && !halo_hi) return sum;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      if (late_black(j)) relax_row<kSep>(L, P, j, k, 1, false);
+  fill_ghosts(L, L.p);
+  if (with_residual)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        if (late_residual(j)) sum += apply_row<kSep, true>(L, P, O, j, k);
+  return sum;
 }
 
 double MultigridPoisson::residual(const Level& L, const Field3& p, Field3& out) {
@@ -629,19 +699,18 @@ void MultigridPoisson::coarse_solve(Level& L) {
   fill_ghosts(L, L.p);
 }
 
-void MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready) {
+double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual) {
   Level& L = m_levels[static_cast<std::size_t>(l)];
   if (l + 1 == static_cast<int>(m_levels.size())) {
     coarse_solve(L);
-    return;
+    return with_residual ? residual(L, L.p, L.res) : 0.0;
   }
   // The residual to restrict: after pre-smoothing, or without it the
   // right-hand side itself (from p = 0) or the one the caller left in L.res.
   const Field3* res = &L.res;
   if (m_settings.pre_sweeps > 0) {
-    smooth(L, m_settings.pre_sweeps, zero_guess);
+    smooth(L, m_settings.pre_sweeps, zero_guess, true);
     zero_guess = false;
-    residual(L, L.p, L.res);
   } else if (zero_guess) {
     res = &L.r;
   } else if (!residual_ready) {
@@ -674,7 +743,7 @@ void MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready) {
         Cr[I] = CiD[I] != 0.0 ? sum : 0.0;
       }
     }
-  vcycle(l + 1, true, false);
+  vcycle(l + 1, true, false, false);
   m_prolong_row.resize(static_cast<std::size_t>(C.n[0]) + 2);
   fill_ghosts(C, C.p);
   // Prolongation, row by row: the four coarse rows a finer row reads are
@@ -717,7 +786,7 @@ void MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready) {
     }
   }
   fill_ghosts(L, L.p);
-  smooth(L, m_settings.post_sweeps, false);
+  return smooth(L, m_settings.post_sweeps, false, with_residual);
 }
 
 PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles) {
@@ -738,10 +807,13 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   } else if (m_settings.krylov) {
     krylov(bnorm, rel_tol, max_cycles, out);
   } else {
+    // Each cycle leaves its residual in L.res (the next cycle's, when it has
+    // no pre-smoothing) with its norm from the last smoothing pass.
+    double local = residual(L, L.p, L.res);
     for (;;) {
-      out.rel_residual = std::sqrt(m_comm.sum(residual(L, L.p, L.res))) / bnorm;
+      out.rel_residual = std::sqrt(m_comm.sum(local)) / bnorm;
       if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
-      vcycle(0, false, true);
+      local = vcycle(0, false, true, true);
       ++out.cycles;
     }
   }
@@ -789,7 +861,7 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
   // The cycle only reads level 0's right-hand side, so r is lent to it.
   auto precondition = [&] {
     std::swap(L.r.raw(), K.r.raw());
-    vcycle(0, true, false);
+    vcycle(0, true, false, false);
     if (m_singular) remove_mean(L, L.p);
     std::swap(L.r.raw(), K.r.raw());
     std::swap(K.z.raw(), L.p.raw());

@@ -76,6 +76,14 @@ struct MgSettings {
   // Coarsening stops once the global level has at most this many cells
   // (the direct coarse solve; the singular case coarsens to 8 cells).
   long long coarse_max_cells = 1500;
+  // Red-black sweeps fused into one pass over the level (see smooth_fused):
+  // the same arithmetic as the two-pass sweep, so the same result to the
+  // last bit, with half the memory traffic; used where the level has no
+  // halo along x or z. false: always the two-pass sweep (the reference).
+  bool fused_smoother = true;
+  // Over-relaxation of the red-black sweeps on the finest level (1: plain
+  // Gauss-Seidel); coarser levels keep 1.
+  double omega = 1.0;
 };
 
 struct PoissonResult {
@@ -139,18 +147,23 @@ class MultigridPoisson {
     // index + 1.
     bool separable = false;
     std::array<std::vector<double>, 3> w, gi;
+    double omega = 1.0;  // relaxation factor of this level's smoother
   };
 
   void build_coefficients(Level& L);
-  // zero_guess: L.p is taken as 0 (its contents are not read).
-  void smooth(Level& L, int sweeps, bool zero_guess);
+  // `sweeps` red-black Gauss-Seidel sweeps on L.p; zero_guess: L.p is taken
+  // as 0 (its contents are not read). with_residual: afterwards L.res holds
+  // L.r - A L.p and the return value is this rank's sum of its squares (0
+  // otherwise).
+  double smooth(Level& L, int sweeps, bool zero_guess, bool with_residual);
   // out = L.r - A p on fluid cells (0 in solid cells); returns this rank's
   // sum of out^2.
   static double residual(const Level& L, const Field3& p, Field3& out);
   // One V-cycle on level l from L.p (or from zero, without reading L.p);
   // residual_ready: L.res holds the residual of L.p (read when the cycle has
-  // no pre-smoothing).
-  void vcycle(int l, bool zero_guess, bool residual_ready);
+  // no pre-smoothing). with_residual: leaves the new residual in L.res and
+  // returns this rank's sum of its squares (else 0).
+  double vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual);
   void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
   void coarse_solve(Level& L);
   void setup_coarse_direct();
@@ -160,7 +173,19 @@ class MultigridPoisson {
   void remove_mean(Level& L, Field3& f);
   static void apply_level(const Level& L, const Field3& p, Field3& out);
   template <bool kSep, bool kResidual> static double apply_impl(const Level& L, const Field3& p, Field3& out);
-  template <bool kSep> void smooth_impl(Level& L, int sweeps, bool zero_guess);
+  // One row (j, k) of apply_impl: out = A p, or with kResidual out = r - A p
+  // returning the row's sum of squares.
+  template <bool kSep, bool kResidual>
+  static double apply_row(const Level& L, const double* P, double* O, int j, int k);
+  // One colour of row (j, k) relaxed in place; from_zero: the first colour
+  // of a sweep from p = 0 (neighbours not read).
+  template <bool kSep> static void relax_row(const Level& L, double* P, int j, int k, int colour, bool from_zero);
+  // The two-pass sweep (each colour over the whole level, halos between).
+  template <bool kSep> void smooth_two_pass(Level& L, int sweeps, bool zero_guess);
+  // One sweep in one pass along z (red in plane m, black in plane m - 1,
+  // the residual in plane m - 2), the rows beside a y halo finished after it.
+  template <bool kSep> double smooth_fused(Level& L, bool zero_guess, bool with_residual);
+  bool can_fuse(const Level& L) const;
 
   BlockComm& m_comm;
   MgSettings m_settings;

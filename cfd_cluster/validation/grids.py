@@ -18,11 +18,16 @@ the OpenFOAM peer's graded grid):
 
 Options (before the kind): --extend L applies "extended L" first (the base
 of "refined" and "ground"), --refine N remaps that base to N cells per
-benchmark axis of 72 (for "ground": the refined z spacing from the ground).
+benchmark axis of 72 (for "ground": the refined z spacing from the ground),
+--grow L continues the refined grid outward to +-L ft with cells growing by
+GROWTH (1.1, the solver's max_stretch_ratio) from its last ones: a finer
+core in a larger domain without refining the far field as well.
 
   /usr/bin/python3 cfd_cluster/validation/grids.py refined 104 OUT.txt
   /usr/bin/python3 cfd_cluster/validation/grids.py extended 500 OUT.txt
   /usr/bin/python3 cfd_cluster/validation/grids.py --extend 500 ground 19.59 OUT.txt
+  /usr/bin/python3 cfd_cluster/validation/grids.py --grow 500 refined 144 OUT.txt
+  /usr/bin/python3 cfd_cluster/validation/grids.py --refine 144 --grow 500 ground 19.59 OUT.txt
 """
 import os
 import sys
@@ -94,27 +99,32 @@ def refined(n, base=None):
     return out
 
 
-def extend_side(a, target, low):
+GROWTH = 1.1
+
+
+def extend_side(a, target, low, growth=None):
+    """Side `low` of axis a continued to `target` (m), each added cell the
+    last one times `growth` (default: the ratio of the side's last two)."""
     a = list(a)
     if low:
-        w, r = a[1] - a[0], (a[1] - a[0]) / (a[2] - a[1])
+        w, r = a[1] - a[0], growth or (a[1] - a[0]) / (a[2] - a[1])
         while a[0] > target:
             w *= r
             a.insert(0, a[0] - w)
         return a
-    w, r = a[-1] - a[-2], (a[-1] - a[-2]) / (a[-2] - a[-3])
+    w, r = a[-1] - a[-2], growth or (a[-1] - a[-2]) / (a[-2] - a[-3])
     while a[-1] < target:
         w *= r
         a.append(a[-1] + w)
     return a
 
 
-def extend_axis(a, half_ft):
+def extend_axis(a, half_ft, growth=None):
     L = half_ft * FT
     n0 = len(a)
-    lo = extend_side(a, -L, True)
+    lo = extend_side(a, -L, True, growth)
     added_lo = len(lo) - n0
-    both = np.array(extend_side(lo, L, False))
+    both = np.array(extend_side(lo, L, False, growth))
     added_hi = len(both) - len(lo)
     # The last added cell on each side overshoots: scale the added cells
     # so the faces end on -L and +L exactly.
@@ -146,29 +156,36 @@ def ground(h_ft, base=None):
     return [x, y, np.array(zz)]
 
 
-def make(kind, arg, extend=None, refine=None):
+def grown(axes, half_ft):
+    return [extend_axis(a, half_ft, GROWTH) for a in axes]
+
+
+def make(kind, arg, extend=None, refine=None, grow=None):
     """The node lists of one grid (see the module doc)."""
     base = extended(extend) if extend else None
     if kind == "extended":
         return extended(arg)
     if kind == "refined":
-        return refined(int(arg), base)
+        out = refined(int(arg), base)
+        return grown(out, grow) if grow else out
     if refine:
         base = refined(int(refine), base)
+    if grow:
+        base = grown(base if base is not None else read_nodes(), grow)
     return ground(arg, base)
 
 
 def main():
     args = sys.argv[1:]
     opts = {}
-    while args and args[0] in ("--extend", "--refine"):
+    while args and args[0] in ("--extend", "--refine", "--grow"):
         opts[args[0][2:]] = float(args[1])
         args = args[2:]
     if len(args) != 3 or args[0] not in ("refined", "extended", "ground"):
         print(__doc__, file=sys.stderr)
         sys.exit(2)
     kind, arg, out = args[0], float(args[1]), args[2]
-    axes = make(kind, arg, opts.get("extend"), opts.get("refine"))
+    axes = make(kind, arg, opts.get("extend"), opts.get("refine"), opts.get("grow"))
     cmd = " ".join(sys.argv[1:-1])
     note = (f"Derived from the benchmark grid data/bench/hover_4ft_grid_nodes.txt by\n"
             f"cfd_cluster/validation/grids.py {cmd}; nodes in m.")

@@ -71,7 +71,8 @@ BAND_OGE_VH = 0.10        # disk inflow within 10 % of momentum theory (the spec
 BAND_CB = 0.05            # power ratio within 0.05 of Cheeseman-Bennett (issue 11's target)
 BAND_DOMAIN = 0.01        # reference OGE against the larger domain
 BAND_PRECISION = 1e-3     # float against double velocity
-BAND_TOLERANCE = 2e-3     # poisson_rel_tol 1e-2 against 1e-3
+BAND_TOLERANCE = 2e-3     # poisson_rel_tol 1e-2 against 1e-3 (and one multigrid cycle against another)
+BENCH_2P8FT_CYCLE = {"mg_post_sweeps": 3, "mg_omega": 1.15}  # as in scenarios/bench_hover_2p8ft.toml
 BAND_BFS_H = (4.0, 8.0)   # plausibility band of this coarse, uniform-inflow step case
 
 
@@ -91,11 +92,12 @@ def hayden(zr):
 # ------------------------------------------------------------------ cases ---
 class Case:
     def __init__(self, name, nodes, seconds, ground=None, z_min="open", far="open", eps_cells=2.0,
-                 tol=None, probes=False, double=False, n_psi=None):
+                 tol=None, probes=False, double=False, n_psi=None, numerics=None):
         self.name, self.nodes, self.seconds = name, nodes, seconds
         self.ground, self.z_min, self.far, self.eps_cells = ground, z_min, far, eps_cells
         self.tol, self.probes, self.double = tol, probes, double
         self.n_psi = n_psi  # source-lattice azimuths (None: the scenario's 24)
+        self.numerics = numerics or {}  # extra [cfd.numerics] keys (the multigrid cycle)
 
 
 def scenario_text(c, work):
@@ -131,6 +133,8 @@ def scenario_text(c, work):
         elif key == "dir":
             line = f'dir = "{os.path.join(work, c.name)}"'
         lines.append(line)
+        if key == "poisson_max_cycles":
+            lines += [f"{k} = {v}" for k, v in c.numerics.items()]
     text = "\n".join(lines) + "\n"
     if c.probes:
         for depth in (1.0, 2.0):
@@ -185,9 +189,9 @@ def run_case(solver, c, work):
     return result
 
 
-def node_file(work, name, kind, arg, extend=None, refine=None):
+def node_file(work, name, kind, arg, extend=None, refine=None, grow=None):
     path = os.path.join(work, f"grid_{name}.txt")
-    grids.write_nodes(path, grids.make(kind, arg, extend, refine), f"validation grid {name}")
+    grids.write_nodes(path, grids.make(kind, arg, extend, refine, grow), f"validation grid {name}")
     return path
 
 
@@ -221,17 +225,30 @@ def build_cases(work):
             cases.append(Case(f"study_ige_{grid}_eps{eps:g}", ige_nodes, STUDY_IGE_S, ground=STUDY_HEIGHT, z_min="slip", eps_cells=eps))
     # The same with the source lattice refined with the grid: n_psi so that the
     # points at the tip are at most about one core cell apart (24 azimuths are
-    # 1.75 cells apart at the tip on the 4 ft core, 3.5 on the 2 ft one).
+    # 1.75 cells apart at the tip on the 4 ft core, 3.5 on the 2 ft one). OGE
+    # on the +-500 ft domain (on +-250 ft the finer grids' bottom exit drifts
+    # before the criterion is met): the reference grid for 4 ft, the refined
+    # core grown to +-500 ft (grids.py --grow) for the finer ones. Ground
+    # effect: 4 ft on the sweep's +-500 ft grid (on +-250 ft it ran away under
+    # the disk edge at 26.7 s), the finer ones on the +-250 ft cut grids
+    # (converged there; at 4 ft the two domains give the same z/R = 0.73
+    # inflow, see the report).
     for grid, n, n_psi in (("4ft", 72, 48), ("2p8ft", 104, 72), ("2ft", 144, 96)):
-        oge_nodes = g["bench"] if n == 72 else g["r104"] if n == 104 else g["r144"]
-        ige_nodes = os.path.join(work, f"grid_study_{grid}_{STUDY_HEIGHT}.txt")
+        if n == 72:
+            oge_nodes, ige_nodes, ige_s = g["e500"], os.path.join(work, f"grid_ige_{STUDY_HEIGHT}.txt"), IGE_S
+        else:
+            oge_nodes = node_file(work, f"g500_r{n}", "refined", n, grow=500)
+            ige_nodes, ige_s = os.path.join(work, f"grid_study_{grid}_{STUDY_HEIGHT}.txt"), STUDY_LATTICE_IGE_S
         cases.append(Case(f"study_oge_{grid}_eps2_lat{n_psi}", oge_nodes, STUDY_OGE_S, n_psi=n_psi))
-        cases.append(Case(f"study_ige_{grid}_eps2_lat{n_psi}", ige_nodes, STUDY_LATTICE_IGE_S, ground=STUDY_HEIGHT,
+        cases.append(Case(f"study_ige_{grid}_eps2_lat{n_psi}", ige_nodes, ige_s, ground=STUDY_HEIGHT,
                           z_min="slip", n_psi=n_psi))
     cases += [Case("prec_oge_double", g["bench"], STUDY_OGE_S, double=True),
               Case("prec_ige_double", os.path.join(work, f"grid_study_4ft_{STUDY_HEIGHT}.txt"), STUDY_IGE_S, ground=STUDY_HEIGHT,
                    z_min="slip", double=True),
               Case("tol_oge_strict", g["bench"], STUDY_OGE_S, tol=STRICT_TOL),
+              # bench_hover_2p8ft's cycle (V(1,3), finest sweeps over-relaxed)
+              # against V(1,2) (study_oge_2p8ft_eps2) on the same grid
+              Case("cycle_oge_2p8ft", g["r104"], STUDY_OGE_S, numerics=BENCH_2P8FT_CYCLE),
               Case("tol_ige_strict", os.path.join(work, f"grid_ige_{HEIGHTS[0]}.txt"), IGE_S, ground=HEIGHTS[0], z_min="slip",
                    tol=STRICT_TOL)]
     return cases
@@ -611,8 +628,14 @@ def main():
     w("")
     w("")
     w("The same, eps = 2 cells, with the source lattice refined with the grid (n_psi azimuths instead of 24, so that the "
-      f"points at the tip are at most about one core cell apart); the ground-effect runs {STUDY_LATTICE_IGE_S:.0f} s (on the "
-      "+-250 ft domain the 4 ft one ran away near the ground under the disk edge at 26.7 s, stopped by max_substeps):")
+      "points at the tip are at most about one core cell apart). OGE on the +-500 ft domain: the reference grid at 4 ft, "
+      "the refined core continued outward to +-500 ft with cells growing by 1.1 (grids.py --grow 500) at 2.75 ft "
+      f"({results['study_oge_2p8ft_eps2_lat72']['cells']:,} cells) and 2 ft "
+      f"({results['study_oge_2ft_eps2_lat96']['cells']:,} cells), {STUDY_OGE_S:.0f} s. Ground effect: the 4 ft run on "
+      f"the sweep's +-500 ft grid for {IGE_S:.0f} s (on +-250 ft it ran away under the disk edge at 26.7 s, stopped by "
+      f"max_substeps), the finer ones on the +-250 ft cut grids for {STUDY_LATTICE_IGE_S:.0f} s, where they converge; at 4 ft "
+      f"the two domains give z/R = {STUDY_HEIGHT} inflows of {conv['study_ige_4ft_eps2'][0]:.4f} (+-250 ft) and "
+      f"{conv[f'ige_{STUDY_HEIGHT}'][0]:.4f} (+-500 ft) v_h:")
     w("")
     w("| grid | n_psi | tip point spacing / core cell | OGE v / v_h | z/R = 0.73 v / v_h | P_IGE / P_OGE | Cheeseman-Bennett | difference |")
     w("|---|---|---|---|---|---|---|---|")
@@ -634,9 +657,8 @@ def main():
       "the points at the tip lie 1.75 (4 ft), 2.5 (2.75 ft) and 3.5 (2 ft) core cells apart: on the finer grids the "
       "forcing is a set of separate spots, each drives a local jet, and the velocity sampled at the spots rises above the "
       "disk's mean (the first table's OGE inflow climbs with refinement). With the lattice refined with the grid "
-      "(second table) the forcing is a disk again, and that table is the grid study. Its runs are short because of "
-      "the +-250 ft domain (its bottom exit grows unsteady, see the OGE history): a run marked not converged drifts by "
-      "more than the criterion after 15 s, and its mean from 10 s is given; the verdict lists it.")
+      "(second table) the forcing is a disk again, and that table is the grid study. A run marked not converged drifts "
+      "by more than the criterion after 15 s, and its mean from 10 s is given; the verdict lists it.")
     w("")
     base = next((r for r in study_rows if r["grid"] == "4ft" and r["eps_cells"] == 2.0), None)
     for grid, label in (("2p8ft", "2.75 ft"), ("2ft", "2 ft")):
@@ -648,18 +670,21 @@ def main():
     w("")
 
     # ---- precision and tolerance
-    w("## Single-precision velocity and the pressure tolerance")
+    w("## Single-precision velocity, the pressure tolerance and the multigrid cycle")
     w("")
     w("The solver stores the velocity in float (the convection sweep is bound by its loads; docs/cfd.md). The same cases "
       "with the double-velocity build (PILCFD_CFD_VELOCITY_DOUBLE, build/double-velocity) and with the pressure solved to "
-      f"{STRICT_TOL:g} instead of 1e-2:")
+      f"{STRICT_TOL:g} instead of 1e-2, and the 2.75 ft OGE with bench_hover_2p8ft's multigrid cycle (V(1,3), the "
+      "finest level's sweeps over-relaxed by 1.15) instead of V(1,2):")
     w("")
     w("| case | quantity | solver | comparison | relative difference | band | verdict |")
     w("|---|---|---|---|---|---|---|")
     for label, a, b, band in (("OGE, 4 ft, float vs double", "study_oge_4ft_eps2", "prec_oge_double", BAND_PRECISION),
                               (f"z/R = {STUDY_HEIGHT}, 4 ft, float vs double", "study_ige_4ft_eps2", "prec_ige_double", BAND_PRECISION),
                               ("OGE, 4 ft, tol 1e-2 vs 1e-3", "study_oge_4ft_eps2", "tol_oge_strict", BAND_TOLERANCE),
-                              (f"z/R = {HEIGHTS[0]}, tol 1e-2 vs 1e-3", f"ige_{HEIGHTS[0]}", "tol_ige_strict", BAND_TOLERANCE)):
+                              (f"z/R = {HEIGHTS[0]}, tol 1e-2 vs 1e-3", f"ige_{HEIGHTS[0]}", "tol_ige_strict", BAND_TOLERANCE),
+                              ("OGE, 2.75 ft, V(1,2) vs V(1,3) omega 1.15", "study_oge_2p8ft_eps2", "cycle_oge_2p8ft",
+                               BAND_TOLERANCE)):
         if a not in conv or b not in conv:
             w(f"| {label} | disk inflow / v_h | | | not run | {band:g} | not run |")
             continue

@@ -263,3 +263,33 @@ TEST(CfdMpi, OverlappedHaloIsBitwiseTheBlockingOne) {
     EXPECT_GT(m, 0.5);  // the flow is not trivial
   }
 }
+
+// The fused red-black pass across a y rank boundary (the rows beside the
+// halo finished after the exchange) gives the two-pass sweep's flow to the
+// last bit, with the V(1,3) cycle of the 2.75 ft benchmark.
+TEST(CfdMpi, FusedSmootherIsBitwiseTheTwoPassOneAcrossRanks) {
+  CaseConfig cfg = load_case(kCase);
+  cfg.faces[1] = cfg.faces[0];  // y as long as x: the 2 ranks split along y
+  cfg.bc.kind[1] = {BoundaryKind::open, BoundaryKind::open};
+  cfg.flow.mg.post_sweeps = 3;
+  RunOptions opt;
+  opt.write_outputs = false;
+  opt.steps = 5;
+  std::array<std::vector<FlowSolver::Real>, 3> u[2];
+  for (int fused = 0; fused < 2; ++fused) {
+    cfg.flow.mg.fused_smoother = fused == 1;
+    SolverRun run(cfg, MPI_COMM_WORLD, opt);
+    EXPECT_EQ(run.comm().dims(), (std::array<int, 3>{1, 2, 1}));
+    run.run();
+    for (int c = 0; c < 3; ++c) u[fused][static_cast<std::size_t>(c)] = run.solver().velocity(c).raw();
+  }
+  for (int c = 0; c < 3; ++c) {
+    const auto& a = u[0][static_cast<std::size_t>(c)];
+    const auto& b = u[1][static_cast<std::size_t>(c)];
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(FlowSolver::Real)), 0) << "component " << c;
+    double m = 0.0;
+    for (auto v : a) m = std::max(m, std::fabs(static_cast<double>(v)));
+    EXPECT_GT(m, 0.5);  // the flow is not trivial
+  }
+}

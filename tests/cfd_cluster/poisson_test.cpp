@@ -174,7 +174,8 @@ std::vector<double> core_and_stretch(int core, int side, double ratio) {
 // V(1,2) cycles (stationary iteration) to reduce the residual of a random
 // right-hand side by 1e-6 on the core-and-stretch grid, Dirichlet on every
 // face (the hover scenarios' outflow boundaries).
-int cycles_to_1e6(double ratio, double coarsening_ratio) {
+PoissonResult solve_stretched(double ratio, double coarsening_ratio, int post_sweeps, double omega, double rel_tol,
+                              int max_cycles) {
   const auto f = core_and_stretch(16, 16, ratio);
   const int n = static_cast<int>(f.size()) - 1;
   const Block b = t::serial_block({f, f, f}, 1);
@@ -185,6 +186,8 @@ int cycles_to_1e6(double ratio, double coarsening_ratio) {
   MgSettings ms;
   ms.krylov = false;
   ms.semi_coarsening_ratio = coarsening_ratio;
+  ms.post_sweeps = post_sweeps;
+  ms.omega = omega;
   MultigridPoisson mg(b, mask, bc, comm, ms);
   Field3 p(n, n, n, 1), rhs(n, n, n, 1);
   std::uint32_t s = 12345u;
@@ -194,7 +197,11 @@ int cycles_to_1e6(double ratio, double coarsening_ratio) {
         s = s * 1664525u + 1013904223u;
         rhs(i, j, k) = static_cast<double>(s >> 8) / static_cast<double>(1u << 24) - 0.5;
       }
-  const auto r = mg.solve(p, rhs, 1e-6, 200);
+  return mg.solve(p, rhs, rel_tol, max_cycles);
+}
+
+int cycles_to_1e6(double ratio, double coarsening_ratio) {
+  const auto r = solve_stretched(ratio, coarsening_ratio, 2, 1.0, 1e-6, 200);
   EXPECT_LE(r.rel_residual, 1e-6);
   EXPECT_TRUE(r.converged);
   return r.cycles;
@@ -222,4 +229,90 @@ TEST(PoissonMultigrid, SemiCoarseningRateIndependentOfStretching) {
     }
   }
   EXPECT_LE(hi, 1.5 * lo);
+}
+
+namespace {
+
+// p after `cycles` stationary V(pre, 3) cycles with the fused or the
+// two-pass smoother (rel_tol 0, so exactly `cycles` run); rel_residual out.
+Field3 cycles_with_smoother(const Block& b, const MaskField& mask, BlockComm& comm,
+                            const std::array<std::array<PressureBc, 2>, 3>& bc, const Field3& rhs, bool fused, int pre,
+                            double omega, double* rel_residual) {
+  MgSettings ms;
+  ms.omega = omega;
+  ms.krylov = false;
+  ms.pre_sweeps = pre;
+  ms.post_sweeps = 3;
+  ms.fused_smoother = fused;
+  MultigridPoisson mg(b, mask, bc, comm, ms);
+  Field3 p(b.nx(), b.ny(), b.nz(), 1);
+  const auto r = mg.solve(p, rhs, 0.0, 3);
+  EXPECT_EQ(r.cycles, 3);
+  *rel_residual = r.rel_residual;
+  return p;
+}
+
+}  // namespace
+
+// The fused red-black pass relaxes every cell from the same values as the
+// two-pass sweep, so the solution is the same to the last bit (and the
+// residual norm, summed in another order, to round-off): on a stretched grid
+// with open faces (the separable operator), with blocked cells (the general
+// one), without pre-smoothing (the residual handed over from the last
+// pass), and with a periodic axis (where the fused pass is not used).
+TEST(PoissonMultigrid, FusedSmootherMatchesTwoPassBitwise) {
+  const int n = 20;
+  const Block b = t::serial_block({t::smooth_stretched_faces(0, 1, n, 0.4), t::uniform_faces(0, 2, n + 2),
+                                   t::smooth_stretched_faces(0, 1, n - 3, -0.3)}, 1);
+  Field3 rhs(b.nx(), b.ny(), b.nz(), 1);
+  MaskField open(b.nx(), b.ny(), b.nz(), 1), blocked(b.nx(), b.ny(), b.nz(), 1);
+  for (int k = 0; k < 6; ++k)
+    for (int j = 3; j < 9; ++j)
+      for (int i = 5; i < 11; ++i) blocked(i, j, k) = kSolidNoSlip;
+  std::array<std::array<PressureBc, 2>, 3> bc{};
+  bc[0] = {PressureBc::dirichlet, PressureBc::neumann};
+  bc[1] = {PressureBc::neumann, PressureBc::dirichlet};
+  bc[2] = {PressureBc::dirichlet, PressureBc::dirichlet};
+  struct Variant { const char* name; const MaskField* mask; bool periodic_x; int pre; double omega; };
+  for (const Variant& v : {Variant{"open", &open, false, 1, 1.0}, Variant{"blocked", &blocked, false, 1, 1.0},
+                           Variant{"no pre-smoothing", &open, false, 0, 1.0}, Variant{"periodic x", &blocked, true, 1, 1.0},
+                           Variant{"over-relaxed", &blocked, false, 1, 1.15}}) {
+    for (int k = 0; k < b.nz(); ++k)
+      for (int j = 0; j < b.ny(); ++j)
+        for (int i = 0; i < b.nx(); ++i)
+          rhs(i, j, k) = (*v.mask)(i, j, k) == kFluid ? std::sin(0.9 * i + 0.4 * j) * std::cos(0.3 * k) + 0.02 * j : 0.0;
+    SerialComm comm({v.periodic_x, false, false});
+    auto bcv = bc;
+    if (v.periodic_x) bcv[0] = {PressureBc::periodic, PressureBc::periodic};
+    double res[2] = {0.0, 0.0};
+    const Field3 fused = cycles_with_smoother(b, *v.mask, comm, bcv, rhs, true, v.pre, v.omega, &res[0]);
+    const Field3 two = cycles_with_smoother(b, *v.mask, comm, bcv, rhs, false, v.pre, v.omega, &res[1]);
+    long long differ = 0;
+    double scale = 0.0;
+    for (int k = 0; k < b.nz(); ++k)
+      for (int j = 0; j < b.ny(); ++j)
+        for (int i = 0; i < b.nx(); ++i) {
+          differ += fused(i, j, k) != two(i, j, k);
+          scale = std::max(scale, std::fabs(two(i, j, k)));
+        }
+    EXPECT_EQ(differ, 0) << v.name;
+    EXPECT_GT(scale, 0.0) << v.name;
+    EXPECT_GT(res[1], 0.0) << v.name;
+    EXPECT_NEAR(res[0], res[1], 1e-12 * res[1]) << v.name;
+  }
+}
+
+// Over-relaxing the finest level's red-black sweeps by 1.15 (the 2.75 ft
+// benchmark's cycle) reduces the residual more per V(1,3) cycle than plain
+// Gauss-Seidel on the stretched grid; far past the optimum (1.8) it reduces
+// it less, so the factor is doing work, not ignored.
+TEST(PoissonMultigrid, OverRelaxedSweepsConvergeFaster) {
+  const double ratio = MgSettings{}.semi_coarsening_ratio;
+  const double plain = solve_stretched(1.1, ratio, 3, 1.0, 0.0, 3).rel_residual;
+  const double over = solve_stretched(1.1, ratio, 3, 1.15, 0.0, 3).rel_residual;
+  const double far = solve_stretched(1.1, ratio, 3, 1.8, 0.0, 3).rel_residual;
+  std::printf("V(1,3), stretching 1.1, residual after 3 cycles: omega 1.0 %.3e, 1.15 %.3e, 1.8 %.3e\n", plain, over, far);
+  EXPECT_LT(over, 0.8 * plain);
+  EXPECT_GT(far, over);
+  EXPECT_GT(over, 0.0);
 }
