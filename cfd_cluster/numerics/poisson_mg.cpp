@@ -19,6 +19,35 @@ std::size_t cell_id(const std::array<int, 3>& n, int i, int j, int k) {
 // Global index of the first cell of every coarse cell along one axis, and the
 // end (faces.size() - 1): cells c and c + 1 merge where both widths are at
 // most `limit` and c + 1 does not start a rank's range.
+// The operator's data for row (j, k) of a level: strides, pointers to the
+// row's first cell, and the separable factors of its y and z faces.
+template <class Level>
+struct Row {
+  std::ptrdiff_t sy, sz;
+  std::size_t b;
+  const double *cx, *cy, *cz, *D, *iD, *R, *wx, *gx;
+  double wy, wz, gy0, gy1, gz0, gz1, ayz;
+  Row(const Level& L, int j, int k)
+      : sy(L.p.stride(1)),
+        sz(L.p.stride(2)),
+        b(L.p.index(0, j, k)),
+        cx(L.coef[0].data() + b),
+        cy(L.coef[1].data() + b),
+        cz(L.coef[2].data() + b),
+        D(L.diag.data() + b),
+        iD(L.inv_diag.data() + b),
+        R(L.r.data() + b),
+        wx(L.w[0].data() + 1),
+        gx(L.gi[0].data() + 1),
+        wy(L.w[1][static_cast<std::size_t>(j + 1)]),
+        wz(L.w[2][static_cast<std::size_t>(k + 1)]),
+        gy0(L.gi[1][static_cast<std::size_t>(j + 1)]),
+        gy1(L.gi[1][static_cast<std::size_t>(j + 2)]),
+        gz0(L.gi[2][static_cast<std::size_t>(k + 1)]),
+        gz1(L.gi[2][static_cast<std::size_t>(k + 2)]),
+        ayz(wy * wz) {}
+};
+
 std::vector<int> coarse_starts(const std::vector<double>& faces, const std::vector<unsigned char>& rank_start, double limit) {
   const int gn = static_cast<int>(faces.size()) - 1;
   auto width = [&](int c) { return faces[static_cast<std::size_t>(c) + 1] - faces[static_cast<std::size_t>(c)]; };
@@ -427,22 +456,10 @@ void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out)
 template <bool kSep, bool kResidual>
 double MultigridPoisson::apply_row(const Level& L, const double* P, double* O, int j, int k) {
   const auto& n = L.n;
-  const std::ptrdiff_t sy = L.p.stride(1), sz = L.p.stride(2);
-  const std::size_t b = L.p.index(0, j, k);
+  const Row<Level> row(L, j, k);
+  const auto [sy, sz, b, cx, cy, cz, D, iD, R, wx, gx, wy, wz, gy0, gy1, gz0, gz1, ayz] = row;
   P += b;
   O += b;
-  const double* cx = L.coef[0].data() + b;
-  const double* cy = L.coef[1].data() + b;
-  const double* cz = L.coef[2].data() + b;
-  const double* D = L.diag.data() + b;
-  const double* iD = L.inv_diag.data() + b;
-  const double* R = L.r.data() + b;
-  const double* wx = L.w[0].data() + 1;
-  const double* gx = L.gi[0].data() + 1;
-  const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
-  const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
-  const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
-  const double ayz = wy * wz;
   double sum = 0.0;
   for (int i = 0; i < n[0]; ++i) {
     double ap;
@@ -477,16 +494,10 @@ void MultigridPoisson::apply(const Field3& p, Field3& out) const { apply_level(m
 template <bool kSep>
 void MultigridPoisson::relax_row(const Level& L, double* P, int j, int k, int colour, bool from_zero) {
   const auto& n = L.n;
-  const std::ptrdiff_t sy = L.p.stride(1), sz = L.p.stride(2);
-  const std::size_t b = L.p.index(0, j, k);
+  const Row<Level> row(L, j, k);
+  const auto [sy, sz, b, cx, cy, cz, D, iD, R, wx, gx, wy, wz, gy0, gy1, gz0, gz1, ayz] = row;
+  (void)D;
   P += b;
-  const double* cx = L.coef[0].data() + b;
-  const double* cy = L.coef[1].data() + b;
-  const double* cz = L.coef[2].data() + b;
-  const double* iD = L.inv_diag.data() + b;
-  const double* R = L.r.data() + b;
-  const double* wx = L.w[0].data() + 1;
-  const double* gx = L.gi[0].data() + 1;
   const int parity = (L.off[0] + L.off[1] + j + L.off[2] + k + colour) & 1;
   if (from_zero) {
     // From p = 0 the first colour's neighbours are all zero: p need not be
@@ -496,10 +507,6 @@ void MultigridPoisson::relax_row(const Level& L, double* P, int j, int k, int co
     for (int i = parity; i < n[0]; i += 2) P[i] = omega * ((0.0 - R[i]) * iD[i]);
     return;
   }
-  const double wy = L.w[1][static_cast<std::size_t>(j + 1)], wz = L.w[2][static_cast<std::size_t>(k + 1)];
-  const double gy0 = L.gi[1][static_cast<std::size_t>(j + 1)], gy1 = L.gi[1][static_cast<std::size_t>(j + 2)];
-  const double gz0 = L.gi[2][static_cast<std::size_t>(k + 1)], gz1 = L.gi[2][static_cast<std::size_t>(k + 2)];
-  const double ayz = wy * wz;
   const double omega = L.omega;
   for (int i = parity; i < n[0]; i += 2) {
     double nb;

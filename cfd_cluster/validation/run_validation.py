@@ -247,8 +247,9 @@ def build_cases(work):
                    z_min="slip", double=True),
               Case("tol_oge_strict", g["bench"], STUDY_OGE_S, tol=STRICT_TOL),
               # bench_hover_2p8ft's cycle (V(1,3), finest sweeps over-relaxed)
-              # against V(1,2) (study_oge_2p8ft_eps2) on the same grid
-              Case("cycle_oge_2p8ft", g["r104"], STUDY_OGE_S, numerics=BENCH_2P8FT_CYCLE),
+              # against V(1,2) on the steady 2.75 ft OGE (study_oge_2p8ft_eps2_lat72)
+              Case("cycle_oge_2p8ft", os.path.join(work, "grid_g500_r104.txt"), STUDY_OGE_S, n_psi=72,
+                   numerics=BENCH_2P8FT_CYCLE),
               Case("tol_ige_strict", os.path.join(work, f"grid_ige_{HEIGHTS[0]}.txt"), IGE_S, ground=HEIGHTS[0], z_min="slip",
                    tol=STRICT_TOL)]
     return cases
@@ -683,8 +684,8 @@ def main():
                               (f"z/R = {STUDY_HEIGHT}, 4 ft, float vs double", "study_ige_4ft_eps2", "prec_ige_double", BAND_PRECISION),
                               ("OGE, 4 ft, tol 1e-2 vs 1e-3", "study_oge_4ft_eps2", "tol_oge_strict", BAND_TOLERANCE),
                               (f"z/R = {HEIGHTS[0]}, tol 1e-2 vs 1e-3", f"ige_{HEIGHTS[0]}", "tol_ige_strict", BAND_TOLERANCE),
-                              ("OGE, 2.75 ft, V(1,2) vs V(1,3) omega 1.15", "study_oge_2p8ft_eps2", "cycle_oge_2p8ft",
-                               BAND_TOLERANCE)):
+                              ("OGE, 2.75 ft, 72 azimuths, +-500 ft, V(1,2) vs V(1,3) omega 1.15",
+                               "study_oge_2p8ft_eps2_lat72", "cycle_oge_2p8ft", BAND_TOLERANCE)):
         if a not in conv or b not in conv:
             w(f"| {label} | disk inflow / v_h | | | not run | {band:g} | not run |")
             continue

@@ -237,6 +237,25 @@ TEST(CfdMpi, MaxSubstepsStopsARunAwayFlow) {
 
 // The velocity halo exchange overlapped with the interior sweep (2 ranks
 // split along y, no solids) gives bitwise the same flow as the blocking one.
+namespace {
+
+// The three velocity components of two runs are the same to the last bit,
+// and the flow is not trivial.
+void expect_bitwise_same_flow(const std::array<std::vector<FlowSolver::Real>, 3>& u0,
+                              const std::array<std::vector<FlowSolver::Real>, 3>& u1) {
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto& a = u0[c];
+    const auto& b = u1[c];
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(FlowSolver::Real)), 0) << "component " << c;
+    double m = 0.0;
+    for (auto v : a) m = std::max(m, std::fabs(static_cast<double>(v)));
+    EXPECT_GT(m, 0.5);
+  }
+}
+
+}  // namespace
+
 TEST(CfdMpi, OverlappedHaloIsBitwiseTheBlockingOne) {
   CaseConfig cfg = load_case(kCase);
   cfg.geometry.clear();                          // no solids
@@ -253,15 +272,7 @@ TEST(CfdMpi, OverlappedHaloIsBitwiseTheBlockingOne) {
     run.run();
     for (int c = 0; c < 3; ++c) u[overlap][static_cast<std::size_t>(c)] = run.solver().velocity(c).raw();
   }
-  for (int c = 0; c < 3; ++c) {
-    const auto& a = u[0][static_cast<std::size_t>(c)];
-    const auto& b = u[1][static_cast<std::size_t>(c)];
-    ASSERT_EQ(a.size(), b.size());
-    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(FlowSolver::Real)), 0) << "component " << c;
-    double m = 0.0;
-    for (auto v : a) m = std::max(m, std::fabs(static_cast<double>(v)));
-    EXPECT_GT(m, 0.5);  // the flow is not trivial
-  }
+  expect_bitwise_same_flow(u[0], u[1]);
 }
 
 // The fused red-black pass across a y rank boundary (the rows beside the
@@ -283,13 +294,5 @@ TEST(CfdMpi, FusedSmootherIsBitwiseTheTwoPassOneAcrossRanks) {
     run.run();
     for (int c = 0; c < 3; ++c) u[fused][static_cast<std::size_t>(c)] = run.solver().velocity(c).raw();
   }
-  for (int c = 0; c < 3; ++c) {
-    const auto& a = u[0][static_cast<std::size_t>(c)];
-    const auto& b = u[1][static_cast<std::size_t>(c)];
-    ASSERT_EQ(a.size(), b.size());
-    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(FlowSolver::Real)), 0) << "component " << c;
-    double m = 0.0;
-    for (auto v : a) m = std::max(m, std::fabs(static_cast<double>(v)));
-    EXPECT_GT(m, 0.5);  // the flow is not trivial
-  }
+  expect_bitwise_same_flow(u[0], u[1]);
 }
