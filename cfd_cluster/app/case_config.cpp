@@ -217,6 +217,7 @@ CaseConfig load_case(const std::filesystem::path& file) {
   c.flow.mg.krylov = num.choice_or("poisson_iteration", "fcg", {"fcg", "vcycle"}) == "fcg";
   c.flow.mg.fused_smoother = num.choice_or("mg_smoother", "fused", {"fused", "two_pass"}) == "fused";
   c.flow.mg.omega = num.number_or("mg_omega", 1.0, 0.5, 1.9);
+  c.flow.mg.coarse_post_sweeps = static_cast<int>(num.integer_or("mg_coarse_post_sweeps", 0, 0, 10));
   c.cfl_max = num.number_or("cfl_max", 1.0, 0.05, 1.5);
   c.cfl_substep = num.choice_or("cfl_action", "refuse", {"refuse", "substep"}) == "substep";
   c.max_substeps = static_cast<int>(num.integer_or("max_substeps", 8, 1, 1000));

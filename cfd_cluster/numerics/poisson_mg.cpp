@@ -453,13 +453,13 @@ void MultigridPoisson::apply_level(const Level& L, const Field3& p, Field3& out)
 // out = A p on owned cells; with kResidual, out = r - A p on fluid cells (0 in
 // solid cells) and the return value is the local sum of out^2 (the fluid
 // 2-norm squared, since solid cells hold 0).
-template <bool kSep, bool kResidual>
+template <bool kSep, bool kResidual, bool kStore>
 double MultigridPoisson::apply_row(const Level& L, const double* P, double* O, int j, int k) {
   const auto& n = L.n;
   const Row<Level> row(L, j, k);
   const auto [sy, sz, b, cx, cy, cz, D, iD, R, wx, gx, wy, wz, gy0, gy1, gz0, gz1, ayz] = row;
   P += b;
-  O += b;
+  if constexpr (kStore) O += b;
   double sum = 0.0;
   for (int i = 0; i < n[0]; ++i) {
     double ap;
@@ -472,7 +472,7 @@ double MultigridPoisson::apply_row(const Level& L, const double* P, double* O, i
     }
     if constexpr (kResidual) {
       const double v = iD[i] != 0.0 ? R[i] - ap : 0.0;
-      O[i] = v;
+      if constexpr (kStore) O[i] = v;
       sum += v * v;
     } else {
       O[i] = ap;
@@ -530,17 +530,19 @@ bool MultigridPoisson::can_fuse(const Level& L) const {
          m_physical[2][1];
 }
 
-double MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess, bool with_residual) {
+double MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess, bool with_residual, double* initial) {
   if (sweeps <= 0) return with_residual ? residual(L, L.p, L.res) : 0.0;
   if (can_fuse(L)) {
     double sum = 0.0;
     for (int s = 0; s < sweeps; ++s) {
       const bool last = s + 1 == sweeps;
-      sum = L.separable ? smooth_fused<true>(L, zero_guess && s == 0, with_residual && last)
-                        : smooth_fused<false>(L, zero_guess && s == 0, with_residual && last);
+      double* first = s == 0 ? initial : nullptr;
+      sum = L.separable ? smooth_fused<true>(L, zero_guess && s == 0, with_residual && last, first)
+                        : smooth_fused<false>(L, zero_guess && s == 0, with_residual && last, first);
     }
     return sum;
   }
+  if (initial != nullptr) throw std::logic_error("MultigridPoisson::smooth: initial norms need the fused pass");
   if (L.separable) smooth_two_pass<true>(L, sweeps, zero_guess);
   else smooth_two_pass<false>(L, sweeps, zero_guess);
   return with_residual ? residual(L, L.p, L.res) : 0.0;
@@ -569,7 +571,7 @@ void MultigridPoisson::smooth_two_pass(Level& L, int sweeps, bool zero_guess) {
 // the pass ends and the halo is exchanged, and so do the residual rows next
 // to them.
 template <bool kSep>
-double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_residual) {
+double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_residual, double* initial) {
   const int ny = L.n[1], nz = L.n[2];
   const bool halo_lo = !m_physical[1][0], halo_hi = !m_physical[1][1];
   auto late_black = [&](int j) { return (halo_lo && j == 0) || (halo_hi && j == ny - 1); };
@@ -579,7 +581,22 @@ double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_resid
   double* P = L.p.data();
   double* O = L.res.data();
   double sum = 0.0;
+  // Plane q of the guess the pass starts from, read before red(q - 1)
+  // changes plane q - 1: sum of rhs^2 and of the residual^2 (not stored).
+  auto measure = [&](int q) {
+    for (int j = 0; j < ny; ++j) {
+      initial[1] += apply_row<kSep, true, false>(L, P, nullptr, j, q);
+      const std::size_t b = L.r.index(0, j, q);
+      const double* R = L.r.data() + b;
+      const double* iD = L.inv_diag.data() + b;
+      for (int i = 0; i < L.n[0]; ++i) initial[0] += iD[i] != 0.0 ? R[i] * R[i] : 0.0;
+    }
+  };
   for (int m = 0; m < nz + 2; ++m) {
+    if (initial != nullptr) {
+      if (m == 0) measure(0);
+      if (m + 1 < nz) measure(m + 1);
+    }
     if (m < nz)
       for (int j = 0; j < ny; ++j) relax_row<kSep>(L, P, j, m, 0, zero_guess);
     if (m >= 1 && m - 1 < nz)
@@ -706,7 +723,7 @@ void MultigridPoisson::coarse_solve(Level& L) {
   fill_ghosts(L, L.p);
 }
 
-double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual) {
+double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual, bool presmoothed) {
   Level& L = m_levels[static_cast<std::size_t>(l)];
   if (l + 1 == static_cast<int>(m_levels.size())) {
     coarse_solve(L);
@@ -715,7 +732,7 @@ double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, boo
   // The residual to restrict: after pre-smoothing, or without it the
   // right-hand side itself (from p = 0) or the one the caller left in L.res.
   const Field3* res = &L.res;
-  if (m_settings.pre_sweeps > 0) {
+  if (m_settings.pre_sweeps > 0 && !presmoothed) {
     smooth(L, m_settings.pre_sweeps, zero_guess, true);
     zero_guess = false;
   } else if (zero_guess) {
@@ -793,7 +810,8 @@ double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, boo
     }
   }
   fill_ghosts(L, L.p);
-  return smooth(L, m_settings.post_sweeps, false, with_residual);
+  const int post = l > 0 && m_settings.coarse_post_sweeps > 0 ? m_settings.coarse_post_sweeps : m_settings.post_sweeps;
+  return smooth(L, post, false, with_residual);
 }
 
 PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles) {
@@ -807,8 +825,31 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   std::swap(L.p.raw(), p.raw());
   if (m_singular) remove_mean(L, L.r);
   fill_ghosts(L, L.p);
-  const double bnorm = fluid_norm(L, L.r);
   PoissonResult out;
+  // Stationary cycles with the fused pass: the first pre-smoothing also
+  // measures ||rhs|| and the initial residual (two passes fewer); the same
+  // iterates as checking first, except that a guess already within the
+  // tolerance is returned pre-smoothed.
+  const bool measure_in_pass = !m_settings.krylov && m_settings.pre_sweeps > 0 && can_fuse(L);
+  double bnorm = 1.0, local = 0.0;
+  bool presmoothed = false;
+  if (measure_in_pass) {
+    double sums[2] = {0.0, 0.0};
+    local = smooth(L, m_settings.pre_sweeps, false, true, sums);
+    m_comm.sum_in_place(sums);
+    bnorm = std::sqrt(sums[0]);
+    presmoothed = bnorm != 0.0;
+    if (presmoothed) {
+      out.rel_residual = std::sqrt(sums[1]) / bnorm;
+      if (out.rel_residual <= rel_tol || max_cycles <= 0) {
+        out.rel_residual = std::sqrt(m_comm.sum(local)) / bnorm;
+        presmoothed = false;
+        max_cycles = 0;
+      }
+    }
+  } else {
+    bnorm = fluid_norm(L, L.r);
+  }
   if (bnorm == 0.0) {
     L.p.fill(0.0);
   } else if (m_settings.krylov) {
@@ -816,11 +857,14 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   } else {
     // Each cycle leaves its residual in L.res (the next cycle's, when it has
     // no pre-smoothing) with its norm from the last smoothing pass.
-    double local = residual(L, L.p, L.res);
+    if (!measure_in_pass) local = residual(L, L.p, L.res);
     for (;;) {
-      out.rel_residual = std::sqrt(m_comm.sum(local)) / bnorm;
-      if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
-      local = vcycle(0, false, true, true);
+      if (!presmoothed) {
+        out.rel_residual = std::sqrt(m_comm.sum(local)) / bnorm;
+        if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
+      }
+      local = vcycle(0, false, true, true, presmoothed);
+      presmoothed = false;
       ++out.cycles;
     }
   }

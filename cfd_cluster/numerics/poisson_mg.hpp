@@ -84,6 +84,8 @@ struct MgSettings {
   // Over-relaxation of the red-black sweeps on the finest level (1: plain
   // Gauss-Seidel); coarser levels keep 1.
   double omega = 1.0;
+  // Post-smoothing sweeps on the coarser levels (0: post_sweeps).
+  int coarse_post_sweeps = 0;
 };
 
 struct PoissonResult {
@@ -155,7 +157,9 @@ class MultigridPoisson {
   // as 0 (its contents are not read). with_residual: afterwards L.res holds
   // L.r - A L.p and the return value is this rank's sum of its squares (0
   // otherwise).
-  double smooth(Level& L, int sweeps, bool zero_guess, bool with_residual);
+  // initial (fused pass only): adds this rank's sum of rhs^2 and of the
+  // starting guess's residual^2 to initial[0] and initial[1].
+  double smooth(Level& L, int sweeps, bool zero_guess, bool with_residual, double* initial = nullptr);
   // out = L.r - A p on fluid cells (0 in solid cells); returns this rank's
   // sum of out^2.
   static double residual(const Level& L, const Field3& p, Field3& out);
@@ -163,7 +167,8 @@ class MultigridPoisson {
   // residual_ready: L.res holds the residual of L.p (read when the cycle has
   // no pre-smoothing). with_residual: leaves the new residual in L.res and
   // returns this rank's sum of its squares (else 0).
-  double vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual);
+  // presmoothed: the level's pre-smoothing is done and L.res holds its residual.
+  double vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual, bool presmoothed = false);
   void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
   void coarse_solve(Level& L);
   void setup_coarse_direct();
@@ -175,7 +180,7 @@ class MultigridPoisson {
   template <bool kSep, bool kResidual> static double apply_impl(const Level& L, const Field3& p, Field3& out);
   // One row (j, k) of apply_impl: out = A p, or with kResidual out = r - A p
   // returning the row's sum of squares.
-  template <bool kSep, bool kResidual>
+  template <bool kSep, bool kResidual, bool kStore = true>
   static double apply_row(const Level& L, const double* P, double* O, int j, int k);
   // One colour of row (j, k) relaxed in place; from_zero: the first colour
   // of a sweep from p = 0 (neighbours not read).
@@ -184,7 +189,7 @@ class MultigridPoisson {
   template <bool kSep> void smooth_two_pass(Level& L, int sweeps, bool zero_guess);
   // One sweep in one pass along z (red in plane m, black in plane m - 1,
   // the residual in plane m - 2), the rows beside a y halo finished after it.
-  template <bool kSep> double smooth_fused(Level& L, bool zero_guess, bool with_residual);
+  template <bool kSep> double smooth_fused(Level& L, bool zero_guess, bool with_residual, double* initial);
   bool can_fuse(const Level& L) const;
 
   BlockComm& m_comm;

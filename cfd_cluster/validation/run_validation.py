@@ -72,7 +72,7 @@ BAND_CB = 0.05            # power ratio within 0.05 of Cheeseman-Bennett (issue 
 BAND_DOMAIN = 0.01        # reference OGE against the larger domain
 BAND_PRECISION = 1e-3     # float against double velocity
 BAND_TOLERANCE = 2e-3     # poisson_rel_tol 1e-2 against 1e-3 (and one multigrid cycle against another)
-BENCH_2P8FT_CYCLE = {"mg_post_sweeps": 3, "mg_omega": 1.15}  # as in scenarios/bench_hover_2p8ft.toml
+BENCH_2P8FT_CYCLE = {"mg_post_sweeps": 3, "mg_coarse_post_sweeps": 1, "mg_omega": 1.15}  # as in scenarios/bench_hover_2p8ft.toml
 BAND_BFS_H = (4.0, 8.0)   # plausibility band of this coarse, uniform-inflow step case
 
 
@@ -661,13 +661,24 @@ def main():
       "(second table) the forcing is a disk again, and that table is the grid study. A run marked not converged drifts "
       "by more than the criterion after 15 s, and its mean from 10 s is given; the verdict lists it.")
     w("")
+    if len(lattice_rows) == 3:
+        o = [r["oge"] for r in lattice_rows]
+        q = [r["ratio"] for r in lattice_rows]
+        w(f"Grid study (refined lattice, eps = 2 cells), 4 ft -> 2.75 ft -> 2 ft core: the OGE inflow moves "
+          f"{o[0]:.4f} -> {o[1]:.4f} -> {o[2]:.4f} v_h ({o[1] / o[0] - 1:+.1%}, then {o[2] / o[1] - 1:+.1%}: towards "
+          f"momentum theory, but not grid-converged, and the changes shrink more slowly than the spacing's first power, so "
+          f"no extrapolated value is given); the power ratio at z/R = {STUDY_HEIGHT} moves {q[0]:.3f} -> {q[1]:.3f} -> "
+          f"{q[2]:.3f} ({q[1] - q[0]:+.3f}, then {q[2] - q[1]:+.3f}) against Cheeseman-Bennett's "
+          f"{cheeseman_bennett(STUDY_HEIGHT):.3f}: the ratio the coupling uses settles faster than the inflow itself. "
+          f"Named: the 4 ft grid the coupled scenarios fly is {abs(o[0] / o[2] - 1):.1%} below the 2 ft inflow and "
+          f"{q[2] - q[0]:.3f} below its power ratio.")
     base = next((r for r in study_rows if r["grid"] == "4ft" and r["eps_cells"] == 2.0), None)
     for grid, label in (("2p8ft", "2.75 ft"), ("2ft", "2 ft")):
         fine = next((r for r in study_rows if r["grid"] == grid and r["eps_cells"] == 2.0), None)
         if base and fine:
-            w(f"From the 4 ft to the {label} core (eps = 2 cells) the OGE inflow moves from {base['oge']:.4f} to "
-              f"{fine['oge']:.4f} v_h and the power ratio at z/R = {STUDY_HEIGHT} from {base['ratio']:.3f} to "
-              f"{fine['ratio']:.3f}.")
+            w(f"With 24 azimuths (first table), from the 4 ft to the {label} core the OGE inflow moves from "
+              f"{base['oge']:.4f} to {fine['oge']:.4f} v_h and the power ratio from {base['ratio']:.3f} to "
+              f"{fine['ratio']:.3f} (the spotty forcing above).")
     w("")
 
     # ---- precision and tolerance
@@ -675,8 +686,8 @@ def main():
     w("")
     w("The solver stores the velocity in float (the convection sweep is bound by its loads; docs/cfd.md). The same cases "
       "with the double-velocity build (PILCFD_CFD_VELOCITY_DOUBLE, build/double-velocity) and with the pressure solved to "
-      f"{STRICT_TOL:g} instead of 1e-2, and the 2.75 ft OGE with bench_hover_2p8ft's multigrid cycle (V(1,3), the "
-      "finest level's sweeps over-relaxed by 1.15) instead of V(1,2):")
+      f"{STRICT_TOL:g} instead of 1e-2, and the 2.75 ft OGE with bench_hover_2p8ft's multigrid cycle (V(1,3) on the "
+      "finest level with its sweeps over-relaxed by 1.15, V(1,1) on the coarser ones) instead of V(1,2):")
     w("")
     w("| case | quantity | solver | comparison | relative difference | band | verdict |")
     w("|---|---|---|---|---|---|---|")
@@ -684,7 +695,7 @@ def main():
                               (f"z/R = {STUDY_HEIGHT}, 4 ft, float vs double", "study_ige_4ft_eps2", "prec_ige_double", BAND_PRECISION),
                               ("OGE, 4 ft, tol 1e-2 vs 1e-3", "study_oge_4ft_eps2", "tol_oge_strict", BAND_TOLERANCE),
                               (f"z/R = {HEIGHTS[0]}, tol 1e-2 vs 1e-3", f"ige_{HEIGHTS[0]}", "tol_ige_strict", BAND_TOLERANCE),
-                              ("OGE, 2.75 ft, 72 azimuths, +-500 ft, V(1,2) vs V(1,3) omega 1.15",
+                              ("OGE, 2.75 ft, 72 azimuths, +-500 ft, V(1,2) vs the benchmark's cycle",
                                "study_oge_2p8ft_eps2_lat72", "cycle_oge_2p8ft", BAND_TOLERANCE)):
         if a not in conv or b not in conv:
             w(f"| {label} | disk inflow / v_h | | | not run | {band:g} | not run |")

@@ -175,7 +175,7 @@ std::vector<double> core_and_stretch(int core, int side, double ratio) {
 // right-hand side by 1e-6 on the core-and-stretch grid, Dirichlet on every
 // face (the hover scenarios' outflow boundaries).
 PoissonResult solve_stretched(double ratio, double coarsening_ratio, int post_sweeps, double omega, double rel_tol,
-                              int max_cycles) {
+                              int max_cycles, int coarse_post_sweeps = 0) {
   const auto f = core_and_stretch(16, 16, ratio);
   const int n = static_cast<int>(f.size()) - 1;
   const Block b = t::serial_block({f, f, f}, 1);
@@ -187,6 +187,7 @@ PoissonResult solve_stretched(double ratio, double coarsening_ratio, int post_sw
   ms.krylov = false;
   ms.semi_coarsening_ratio = coarsening_ratio;
   ms.post_sweeps = post_sweeps;
+  ms.coarse_post_sweeps = coarse_post_sweeps;
   ms.omega = omega;
   MultigridPoisson mg(b, mask, bc, comm, ms);
   Field3 p(n, n, n, 1), rhs(n, n, n, 1);
@@ -302,17 +303,25 @@ TEST(PoissonMultigrid, FusedSmootherMatchesTwoPassBitwise) {
   }
 }
 
-// Over-relaxing the finest level's red-black sweeps by 1.15 (the 2.75 ft
-// benchmark's cycle) reduces the residual more per V(1,3) cycle than plain
-// Gauss-Seidel on the stretched grid; far past the optimum (1.8) it reduces
-// it less, so the factor is doing work, not ignored.
+// Over-relaxing the finest level's red-black sweeps by 1.15 reduces the
+// residual more per V(1,3) cycle than plain Gauss-Seidel on the stretched
+// grid; far past the optimum (1.8) it reduces it less, so the factor is
+// doing work, not ignored. The 2.75 ft benchmark's cycle (that, with V(1,1)
+// on the coarser levels) keeps a rate better than 0.1 per cycle (here
+// behind the default V(1,2); on the benchmark's developed wake it reaches
+// the tolerance in one cycle where V(1,2) needs two, docs/cfd.md).
 TEST(PoissonMultigrid, OverRelaxedSweepsConvergeFaster) {
   const double ratio = MgSettings{}.semi_coarsening_ratio;
   const double plain = solve_stretched(1.1, ratio, 3, 1.0, 0.0, 3).rel_residual;
   const double over = solve_stretched(1.1, ratio, 3, 1.15, 0.0, 3).rel_residual;
   const double far = solve_stretched(1.1, ratio, 3, 1.8, 0.0, 3).rel_residual;
-  std::printf("V(1,3), stretching 1.1, residual after 3 cycles: omega 1.0 %.3e, 1.15 %.3e, 1.8 %.3e\n", plain, over, far);
+  const double bench = solve_stretched(1.1, ratio, 3, 1.15, 0.0, 3, 1).rel_residual;
+  const double v12 = solve_stretched(1.1, ratio, 2, 1.0, 0.0, 3).rel_residual;
+  std::printf("V(1,3), stretching 1.1, residual after 3 cycles: omega 1.0 %.3e, 1.15 %.3e, 1.8 %.3e; "
+              "benchmark cycle %.3e, V(1,2) %.3e\n", plain, over, far, bench, v12);
   EXPECT_LT(over, 0.8 * plain);
   EXPECT_GT(far, over);
   EXPECT_GT(over, 0.0);
+  EXPECT_LT(bench, 1e-3);
+  EXPECT_GT(v12, 0.0);
 }
