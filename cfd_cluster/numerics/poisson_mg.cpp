@@ -16,9 +16,6 @@ std::size_t cell_id(const std::array<int, 3>& n, int i, int j, int k) {
   return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k));
 }
 
-// Global index of the first cell of every coarse cell along one axis, and the
-// end (faces.size() - 1): cells c and c + 1 merge where both widths are at
-// most `limit` and c + 1 does not start a rank's range.
 // The operator's data for row (j, k) of a level: strides, pointers to the
 // row's first cell, and the separable factors of its y and z faces.
 template <class Level>
@@ -48,6 +45,9 @@ struct Row {
         ayz(wy * wz) {}
 };
 
+// Global index of the first cell of every coarse cell along one axis, and the
+// end (faces.size() - 1): cells c and c + 1 merge where both widths are at
+// most `limit` and c + 1 does not start a rank's range.
 std::vector<int> coarse_starts(const std::vector<double>& faces, const std::vector<unsigned char>& rank_start, double limit) {
   const int gn = static_cast<int>(faces.size()) - 1;
   auto width = [&](int c) { return faces[static_cast<std::size_t>(c) + 1] - faces[static_cast<std::size_t>(c)]; };
@@ -499,15 +499,14 @@ void MultigridPoisson::relax_row(const Level& L, double* P, int j, int k, int co
   (void)D;
   P += b;
   const int parity = (L.off[0] + L.off[1] + j + L.off[2] + k + colour) & 1;
+  const double omega = L.omega;
   if (from_zero) {
     // From p = 0 the first colour's neighbours are all zero: p need not be
     // cleared, and the second colour reads only the first (its six
     // neighbours have the other parity).
-    const double omega = L.omega;
     for (int i = parity; i < n[0]; i += 2) P[i] = omega * ((0.0 - R[i]) * iD[i]);
     return;
   }
-  const double omega = L.omega;
   for (int i = parity; i < n[0]; i += 2) {
     double nb;
     if constexpr (kSep) {
@@ -522,17 +521,16 @@ void MultigridPoisson::relax_row(const Level& L, double* P, int j, int k, int co
   }
 }
 
-bool MultigridPoisson::can_fuse(const Level& L) const {
+bool MultigridPoisson::can_fuse() const {
   // Ghosts along x and z are read only through zero coefficients where
   // those faces are physical; a halo there (a neighbour rank, or a periodic
   // wrap) would have to be refreshed between the colours.
-  return m_settings.fused_smoother && L.n[2] >= 1 && m_physical[0][0] && m_physical[0][1] && m_physical[2][0] &&
-         m_physical[2][1];
+  return m_settings.fused_smoother && m_physical[0][0] && m_physical[0][1] && m_physical[2][0] && m_physical[2][1];
 }
 
 double MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess, bool with_residual, double* initial) {
   if (sweeps <= 0) return with_residual ? residual(L, L.p, L.res) : 0.0;
-  if (can_fuse(L)) {
+  if (can_fuse()) {
     double sum = 0.0;
     for (int s = 0; s < sweeps; ++s) {
       const bool last = s + 1 == sweeps;
@@ -585,11 +583,8 @@ double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_resid
   // changes plane q - 1: sum of rhs^2 and of the residual^2 (not stored).
   auto measure = [&](int q) {
     for (int j = 0; j < ny; ++j) {
+      initial[0] += fluid_row_sq(L, L.r, j, q);
       initial[1] += apply_row<kSep, true, false>(L, P, nullptr, j, q);
-      const std::size_t b = L.r.index(0, j, q);
-      const double* R = L.r.data() + b;
-      const double* iD = L.inv_diag.data() + b;
-      for (int i = 0; i < L.n[0]; ++i) initial[0] += iD[i] != 0.0 ? R[i] * R[i] : 0.0;
     }
   };
   for (int m = 0; m < nz + 2; ++m) {
@@ -623,16 +618,19 @@ double MultigridPoisson::residual(const Level& L, const Field3& p, Field3& out) 
   return L.separable ? apply_impl<true, true>(L, p, out) : apply_impl<false, true>(L, p, out);
 }
 
+double MultigridPoisson::fluid_row_sq(const Level& L, const Field3& f, int j, int k) {
+  const std::size_t b = f.index(0, j, k);
+  const double* F = f.data() + b;
+  const double* iD = L.inv_diag.data() + b;
+  double s = 0.0;
+  for (int i = 0; i < L.n[0]; ++i) s += iD[i] != 0.0 ? F[i] * F[i] : 0.0;
+  return s;
+}
+
 double MultigridPoisson::fluid_norm(const Level& L, const Field3& f) const {
   double s = 0.0;
-  const auto& n = L.n;
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j) {
-      const std::size_t b = f.index(0, j, k);
-      const double* F = f.data() + b;
-      const double* iD = L.inv_diag.data() + b;
-      for (int i = 0; i < n[0]; ++i) s += iD[i] != 0.0 ? F[i] * F[i] : 0.0;
-    }
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) s += fluid_row_sq(L, f, j, k);
   return std::sqrt(m_comm.sum(s));
 }
 
@@ -830,7 +828,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   // measures ||rhs|| and the initial residual (two passes fewer); the same
   // iterates as checking first, except that a guess already within the
   // tolerance is returned pre-smoothed.
-  const bool measure_in_pass = !m_settings.krylov && m_settings.pre_sweeps > 0 && can_fuse(L);
+  const bool measure_in_pass = !m_settings.krylov && m_settings.pre_sweeps > 0 && can_fuse();
   double bnorm = 1.0, local = 0.0;
   bool presmoothed = false;
   if (measure_in_pass) {
@@ -838,14 +836,11 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
     local = smooth(L, m_settings.pre_sweeps, false, true, sums);
     m_comm.sum_in_place(sums);
     bnorm = std::sqrt(sums[0]);
-    presmoothed = bnorm != 0.0;
-    if (presmoothed) {
-      out.rel_residual = std::sqrt(sums[1]) / bnorm;
-      if (out.rel_residual <= rel_tol || max_cycles <= 0) {
-        out.rel_residual = std::sqrt(m_comm.sum(local)) / bnorm;
-        presmoothed = false;
-        max_cycles = 0;
-      }
+    if (bnorm != 0.0) {
+      // A warm start already within the tolerance takes no cycle: the loop
+      // below reports the pre-smoothed residual and stops.
+      presmoothed = std::sqrt(sums[1]) / bnorm > rel_tol && max_cycles > 0;
+      if (!presmoothed) max_cycles = 0;
     }
   } else {
     bnorm = fluid_norm(L, L.r);

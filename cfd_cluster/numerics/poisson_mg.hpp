@@ -175,6 +175,8 @@ class MultigridPoisson {
   void coarse_solve_direct(Level& L);
   void fill_ghosts(Level& L, Field3& f);
   double fluid_norm(const Level& L, const Field3& f) const;
+  // Sum of f^2 over the fluid cells of row (j, k).
+  static double fluid_row_sq(const Level& L, const Field3& f, int j, int k);
   void remove_mean(Level& L, Field3& f);
   static void apply_level(const Level& L, const Field3& p, Field3& out);
   template <bool kSep, bool kResidual> static double apply_impl(const Level& L, const Field3& p, Field3& out);
@@ -190,7 +192,7 @@ class MultigridPoisson {
   // One sweep in one pass along z (red in plane m, black in plane m - 1,
   // the residual in plane m - 2), the rows beside a y halo finished after it.
   template <bool kSep> double smooth_fused(Level& L, bool zero_guess, bool with_residual, double* initial);
-  bool can_fuse(const Level& L) const;
+  bool can_fuse() const;
 
   BlockComm& m_comm;
   MgSettings m_settings;

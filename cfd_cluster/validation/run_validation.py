@@ -37,6 +37,7 @@ import math
 import os
 import subprocess
 import sys
+import tomllib
 
 import matplotlib
 
@@ -72,7 +73,6 @@ BAND_CB = 0.05            # power ratio within 0.05 of Cheeseman-Bennett (issue 
 BAND_DOMAIN = 0.01        # reference OGE against the larger domain
 BAND_PRECISION = 1e-3     # float against double velocity
 BAND_TOLERANCE = 2e-3     # poisson_rel_tol 1e-2 against 1e-3 (and one multigrid cycle against another)
-BENCH_2P8FT_CYCLE = {"mg_post_sweeps": 3, "mg_coarse_post_sweeps": 1, "mg_omega": 1.15}  # as in scenarios/bench_hover_2p8ft.toml
 BAND_BFS_H = (4.0, 8.0)   # plausibility band of this coarse, uniform-inflow step case
 
 
@@ -199,6 +199,14 @@ def ground_height_ft(zr):
     return round(zr * R_FT, 4)
 
 
+def bench_2p8ft_cycle():
+    """The multigrid keys (mg_*) of scenarios/bench_hover_2p8ft.toml's
+    [cfd.numerics]: the benchmark's cycle, read from the scenario itself."""
+    with open(os.path.join(ROOT, "scenarios", "bench_hover_2p8ft.toml"), "rb") as f:
+        numerics = tomllib.load(f)["cfd"]["numerics"]
+    return {k: v for k, v in numerics.items() if k.startswith("mg_")}
+
+
 def build_cases(work):
     g = {}
     g["bench"] = os.path.join(ROOT, "data", "bench", "hover_4ft_grid_nodes.txt")
@@ -237,7 +245,7 @@ def build_cases(work):
         if n == 72:
             oge_nodes, ige_nodes, ige_s = g["e500"], os.path.join(work, f"grid_ige_{STUDY_HEIGHT}.txt"), IGE_S
         else:
-            oge_nodes = node_file(work, f"g500_r{n}", "refined", n, grow=500)
+            oge_nodes = g[f"g500_r{n}"] = node_file(work, f"g500_r{n}", "refined", n, grow=500)
             ige_nodes, ige_s = os.path.join(work, f"grid_study_{grid}_{STUDY_HEIGHT}.txt"), STUDY_LATTICE_IGE_S
         cases.append(Case(f"study_oge_{grid}_eps2_lat{n_psi}", oge_nodes, STUDY_OGE_S, n_psi=n_psi))
         cases.append(Case(f"study_ige_{grid}_eps2_lat{n_psi}", ige_nodes, ige_s, ground=STUDY_HEIGHT,
@@ -248,8 +256,7 @@ def build_cases(work):
               Case("tol_oge_strict", g["bench"], STUDY_OGE_S, tol=STRICT_TOL),
               # bench_hover_2p8ft's cycle (V(1,3), finest sweeps over-relaxed)
               # against V(1,2) on the steady 2.75 ft OGE (study_oge_2p8ft_eps2_lat72)
-              Case("cycle_oge_2p8ft", os.path.join(work, "grid_g500_r104.txt"), STUDY_OGE_S, n_psi=72,
-                   numerics=BENCH_2P8FT_CYCLE),
+              Case("cycle_oge_2p8ft", g["g500_r104"], STUDY_OGE_S, n_psi=72, numerics=bench_2p8ft_cycle()),
               Case("tol_ige_strict", os.path.join(work, f"grid_ige_{HEIGHTS[0]}.txt"), IGE_S, ground=HEIGHTS[0], z_min="slip",
                    tol=STRICT_TOL)]
     return cases
