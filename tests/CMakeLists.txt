@@ -34,3 +34,7 @@ if(PILCFD_ENABLE_SIM)
   add_subdirectory(sim_server/scenario)
   add_subdirectory(sim_server/coupling)
 endif()
+# Reference outputs of the whole product (needs every component).
+if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_COCKPIT)
+  add_subdirectory(regression)
+endif()

@@ -291,6 +291,39 @@ TEST_F(NetFunctional, WaitSetReportsTheReaderWithDataAndWakes) {
   EXPECT_TRUE(ws.wait(2s).empty());  // returns at once on wake, with no reader tag
 }
 
+// Subscription / Publication own their topic: one member per topic a node
+// uses. Two of them on one topic in one participant share it (the same type),
+// and a subscription is a reader a WaitSet attaches.
+TEST_F(NetFunctional, SubscriptionAndPublicationOwnTheirTopicAndRoundTrip) {
+  net::SteadyClock clock;
+  net::Participant p("net_functional_test");
+  net::Publication<msg::SimCommand> commands(p, clock);
+  net::Subscription<msg::SimCommand> heard(p);
+  net::Subscription<msg::PilotInput> quiet(p);
+  EXPECT_EQ(heard.topic().name(), std::string(net::TopicTraits<msg::SimCommand>::name));
+  EXPECT_EQ(commands.topic().name(), heard.topic().name());
+  ASSERT_TRUE(commands.wait_for_readers(1, 10s));
+  net::WaitSet ws(p);
+  ws.attach(heard, 7);
+  ws.attach(quiet, 8);
+  msg::SimCommand c;
+  test::fill(c, 3);
+  commands.write(c, net::Nanoseconds{5});
+  auto tags = ws.wait(5s);
+  ASSERT_EQ(tags.size(), 1u);
+  EXPECT_EQ(tags[0], 7);
+  std::vector<msg::SimCommand> got;
+  heard.take([&](const msg::SimCommand& s) { got.push_back(s); });
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].header.sequence_number, 1u);
+  EXPECT_EQ(got[0].header.sim_time_ns, 5);
+  EXPECT_EQ(heard.counters().received, 1u);
+  EXPECT_EQ(commands.written(), 1u);
+  // A named (echo) topic of its own.
+  net::Subscription<msg::SimCommand> echo(p, net::TopicTraits<msg::SimCommand>::profile, "SimCommand_echo_test");
+  EXPECT_EQ(echo.topic().name(), "SimCommand_echo_test");
+}
+
 TEST_F(NetFunctional, CommandsAreSeenByALateJoiner) {
   net::SteadyClock clock;
   net::Participant p("net_functional_test/pub");

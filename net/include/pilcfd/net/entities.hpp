@@ -1,5 +1,6 @@
 #pragma once
-// Topic<T>, Writer<T>, Reader<T> and WaitSet: RAII over Cyclone's entities.
+// Topic<T>, Writer<T>, Reader<T>, Subscription<T> / Publication<T> (an
+// endpoint that owns its topic) and WaitSet: RAII over Cyclone's entities.
 //
 // - Every negative return code throws DdsError naming the call.
 // - Writers stamp the header and refuse a sample that fails validation.
@@ -14,7 +15,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cstdint>
 #include <set>
 #include <stdexcept>
@@ -243,6 +243,37 @@ class Reader : public ReaderBase {
       }
     }
   }
+};
+
+// A topic held for the reader or writer built on it (base-from-member: the
+// topic must exist before the endpoint's base class is constructed).
+template <class T>
+struct TopicHolder {
+  TopicHolder(Participant& p, std::string name) : m_topic(p, std::move(name)) {}
+  Topic<T> m_topic;
+};
+
+// A reader that owns its topic: what a node declares for each topic it takes
+// (`Subscription<msg::RotorSources> m_sources{participant}`) instead of a
+// Topic member and a Reader member kept side by side. It is a Reader<T>
+// (take, counters, WaitSet attachment).
+template <class T>
+class Subscription : private TopicHolder<T>, public Reader<T> {
+ public:
+  explicit Subscription(Participant& p, QosProfile profile = TopicTraits<T>::profile,
+                        std::string name = TopicTraits<T>::name)
+      : TopicHolder<T>(p, std::move(name)), Reader<T>(p, this->m_topic, profile) {}
+  const Topic<T>& topic() const { return this->m_topic; }
+};
+
+// A writer that owns its topic; it is a Writer<T>.
+template <class T>
+class Publication : private TopicHolder<T>, public Writer<T> {
+ public:
+  Publication(Participant& p, const Clock& wall_clock, QosProfile profile = TopicTraits<T>::profile,
+              std::string name = TopicTraits<T>::name)
+      : TopicHolder<T>(p, std::move(name)), Writer<T>(p, this->m_topic, wall_clock, profile) {}
+  const Topic<T>& topic() const { return this->m_topic; }
 };
 
 // Waits on several readers at once; each attached with a tag returned when

@@ -1,0 +1,165 @@
+// The shared runtime helpers of common/: files written into place, CPU
+// seconds and stop signals, nearest-rank percentiles.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "pilcfd/common/files.hpp"
+#include "pilcfd/common/percentile.hpp"
+#include "pilcfd/common/process.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path d = fs::path(::testing::TempDir()) / ("pilcfd_common_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(AtomicFiles, TextReplacesTheOldFileWholeAndLeavesNoTemporary) {
+  const fs::path d = fresh_dir("text");
+  const fs::path f = d / "summary.json";
+  pilcfd::files::write_text_atomically(f, "old\n");
+  pilcfd::files::write_text_atomically(f, "{\"new\": 1}\n");
+  EXPECT_EQ(read(f), "{\"new\": 1}\n");
+  EXPECT_FALSE(fs::exists(pilcfd::files::temporary_for(f)));
+  EXPECT_EQ(pilcfd::files::temporary_for(f), d / "summary.json.tmp");
+}
+
+TEST(AtomicFiles, BinaryPiecesAreWrittenInOrder) {
+  const fs::path f = fresh_dir("bytes") / "a.bin";
+  const char head[3] = {'P', 'C', 'K'};
+  const double values[2] = {1.5, -2.25};
+  pilcfd::files::write_bytes_atomically(f, {{head, sizeof head}, {values, sizeof values}});
+  const std::string got = read(f);
+  ASSERT_EQ(got.size(), sizeof head + sizeof values);
+  EXPECT_EQ(got.substr(0, 3), "PCK");
+  double back[2];
+  std::memcpy(back, got.data() + 3, sizeof back);
+  EXPECT_EQ(back[0], 1.5);
+  EXPECT_EQ(back[1], -2.25);
+}
+
+TEST(AtomicFiles, AWriterThatThrowsKeepsTheOldFileAndLeavesNoTemporary) {
+  const fs::path f = fresh_dir("throw") / "out.csv";
+  pilcfd::files::write_text_atomically(f, "complete\n");
+  EXPECT_THROW(pilcfd::files::write_atomically(f,
+                                               [](std::ostream& o) {
+                                                 o << "half";
+                                                 throw std::runtime_error("disk gone");
+                                               }),
+               std::runtime_error);
+  EXPECT_EQ(read(f), "complete\n");
+  EXPECT_FALSE(fs::exists(pilcfd::files::temporary_for(f)));
+}
+
+TEST(AtomicFiles, AnUnwritableFolderIsAnErrorNamingTheFile) {
+  if (geteuid() == 0) {
+    // Root writes into a read-only folder: use a folder that does not exist instead.
+    const fs::path f = fresh_dir("ro") / "missing" / "x.json";
+    try {
+      pilcfd::files::write_text_atomically(f, "x");
+      FAIL() << "a write into a missing folder must fail";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.string()), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(f));
+    return;
+  }
+  const fs::path d = fresh_dir("ro");
+  fs::permissions(d, fs::perms::owner_read | fs::perms::owner_exec);
+  EXPECT_THROW(pilcfd::files::write_text_atomically(d / "x.json", "x"), std::runtime_error);
+  fs::permissions(d, fs::perms::owner_all);
+}
+
+TEST(AtomicFiles, CommitFailureRemovesTheTemporaryAndNamesBoth) {
+  const fs::path d = fresh_dir("commit");
+  const fs::path tmp = d / "x.tmp";
+  std::ofstream(tmp) << "x";
+  const fs::path into = d / "no_such_folder" / "x";
+  try {
+    pilcfd::files::commit(tmp, into);
+    FAIL() << "renaming into a missing folder must fail";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(into.string()), std::string::npos) << what;
+    EXPECT_NE(what.find(tmp.string()), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(tmp));
+}
+
+TEST(ProcessCpu, BusyWorkIsCountedAndSleepIsNot) {
+  using clock = std::chrono::steady_clock;
+  const double before = pilcfd::process::cpu_seconds();
+  volatile double x = 0.0;
+  const auto until = clock::now() + std::chrono::milliseconds(300);
+  while (clock::now() < until) x = x + 1.0;
+  const double busy = pilcfd::process::cpu_seconds() - before;
+  // 300 ms of spinning on one thread: at least 100 ms of CPU even on a loaded
+  // 2-core machine, and not more than the wall time plus the clock's tick.
+  EXPECT_GT(busy, 0.1);
+  EXPECT_LT(busy, 0.35);
+  const double before_sleep = pilcfd::process::cpu_seconds();
+  usleep(300'000);
+  EXPECT_LT(pilcfd::process::cpu_seconds() - before_sleep, 0.05) << "a sleeping process uses no CPU";
+  const auto t = pilcfd::process::cpu_times();
+  EXPECT_NEAR(t.total_s(), t.user_s + t.system_s, 0.0);
+}
+
+TEST(StopSignals, ASignalSetsTheFlagWithItsNumberInsteadOfEndingTheProcess) {
+  pilcfd::process::clear_stop_signal();
+  pilcfd::process::install_stop_signals();
+  EXPECT_FALSE(pilcfd::process::stop_requested());
+  ASSERT_EQ(::raise(SIGTERM), 0);
+  EXPECT_EQ(pilcfd::process::stop_signal(), SIGTERM);
+  ASSERT_EQ(::raise(SIGINT), 0);
+  EXPECT_EQ(pilcfd::process::stop_signal(), SIGINT) << "the last signal is kept";
+  pilcfd::process::clear_stop_signal();
+  EXPECT_FALSE(pilcfd::process::stop_requested());
+  pilcfd::process::install_stop_signals({SIGUSR1});
+  ASSERT_EQ(::raise(SIGUSR1), 0);
+  EXPECT_EQ(pilcfd::process::stop_signal(), SIGUSR1);
+  pilcfd::process::clear_stop_signal();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGUSR1, SIG_DFL);
+}
+
+TEST(Percentile, NearestRankByItsDefinition) {
+  std::vector<double> v;
+  for (int i = 100; i >= 1; --i) v.push_back(i);  // 100 .. 1, unsorted order
+  EXPECT_EQ(pilcfd::stats::percentile(v, 0.50), 50.0);
+  EXPECT_EQ(pilcfd::stats::percentile(v, 0.99), 99.0);
+  EXPECT_EQ(pilcfd::stats::percentile(v, 1.00), 100.0);
+  EXPECT_EQ(pilcfd::stats::percentile(v, 0.001), 1.0) << "rank at least 1";
+  EXPECT_EQ(pilcfd::stats::percentile(v, 0.0), 1.0);
+  EXPECT_EQ(pilcfd::stats::percentile({}, 0.5), 0.0);
+  EXPECT_EQ(pilcfd::stats::percentile({}, 0.5, -1.0), -1.0);
+  std::vector<double> none;
+  EXPECT_FALSE(pilcfd::stats::percentile_in_place(none, 0.5).has_value());
+  // Three values: p50 is rank ceil(1.5) = 2.
+  EXPECT_EQ(pilcfd::stats::percentile({3.0, 1.0, 2.0}, 0.5), 2.0);
+  EXPECT_EQ(pilcfd::stats::nearest_rank_index(3, 0.5), 1u);
+  EXPECT_EQ(pilcfd::stats::nearest_rank_index(1, 0.99), 0u);
+}
