@@ -22,6 +22,7 @@ option(PILCFD_BUILD_TESTS "Build the GoogleTest suites" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PilcfdDependencies)
 include(PilcfdWarnings)
+include(PilcfdLayering)
 
 add_subdirectory(common)
 if(PILCFD_ENABLE_NET)
@@ -41,6 +42,9 @@ endif()
 if(PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_NET)
   add_subdirectory(sim_server/launcher)
 endif()
+
+# Every folder keeps the rule docs/architecture.md gives it (checked at build time).
+pilcfd_enforce_layering()
 
 if(PILCFD_BUILD_TESTS)
   enable_testing()

@@ -19,6 +19,7 @@ function(pilcfd_add_gtest)
 endfunction()
 
 add_subdirectory(common)
+add_subdirectory(layering)
 add_subdirectory(mpi)
 foreach(component NET:net SIM:sim_server CFD:cfd_cluster COCKPIT:cockpit_bridge)
   string(REPLACE ":" ";" pair ${component})
