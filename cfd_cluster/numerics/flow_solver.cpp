@@ -196,6 +196,12 @@ int FlowSolverT<T>::face_hi(int c) const {
 }
 
 template <class T>
+bool FlowSolverT<T>::pressure_outlet(int d, int s) const {
+  const BoundaryKind kind = m_bc.kind[static_cast<std::size_t>(d)][static_cast<std::size_t>(s)];
+  return m_comm.physical_boundary(d, s) && (kind == BoundaryKind::outflow || kind == BoundaryKind::open);
+}
+
+template <class T>
 void FlowSolverT<T>::add_force(int c, int i, int j, int k, double f_N) {
   const auto cu = static_cast<std::size_t>(c);
   Field3& f = m_f[cu];
@@ -350,7 +356,8 @@ inline void flux_row(const T* Q, const T* A, const unsigned char* near, std::ptr
   }
 }
 
-// The pointers of one row's stage update (each offset to the row start).
+// One row's stage update: pointers offset to the row start, and the row's
+// scalars along y and z.
 template <class T>
 struct UpdateRow {
   const T* q;          // stage value
@@ -359,14 +366,23 @@ struct UpdateRow {
   const unsigned char* act;  // active flags (with solids)
   const double* p;     // pressure at the location's high cell (intermediate stages)
   const double* pm;    // and at its low cell
-  const T* ihx;        // 1 / control-volume width along x
-  const T* igx;        // 1 / centre distance along x
-  const T* fx;         // x fluxes (n + 1)
-  const T* fy0;        // y fluxes, low and high side
-  const T* fy1;
-  const T* fzl;        // z fluxes, low and high side
-  const T* fz1;
+  const T* inv_width_x;            // 1 / control-volume width along x
+  const T* inv_centre_distance_x;  // 1 / centre distance along x (C = 0)
+  const T* flux_x;     // x fluxes (n + 1)
+  const T* flux_y_lo;  // y fluxes, low and high side
+  const T* flux_y_hi;
+  const T* flux_z_lo;  // z fluxes, low and high side
+  const T* flux_z_hi;
   T* out;
+  T inv_width_y, inv_width_z;  // 1 / control-volume width along y and z
+  T inv_rho_width_yz;          // 1 / (rho width_y width_z): f inv_width_x times it is f / (rho V)
+  T inv_centre_distance;       // 1 / centre distance along the component's axis (C = 1, 2)
+};
+
+// The stage's coefficients: u_new = ka u0 + kb (q + dt R) - pressure_dt grad p.
+template <class T>
+struct StageTerms {
+  T ka, kb, dt, pressure_dt;
 };
 
 // u_new = ka u0 + kb (q + dt R) - pressure_dt grad p on the active
@@ -378,28 +394,31 @@ struct UpdateRow {
 // row that holds a source force. The variants leave out terms that are
 // exactly zero, so all give the same result as the general formula.
 template <class T, int C, bool kU0, bool kP, bool kAct, bool kF>
-void update_row(const UpdateRow<T>& r, int i0, int i1, T ka, T kb, T dt, T pressure_dt, T w, T ihy, T ihz, T igc) {
+void update_row(const UpdateRow<T>& r, int i0, int i1, const StageTerms<T>& stage) {
   const T* q = r.q;
   const T* u0 = r.u0;
   const double* f = r.f;
   const unsigned char* act = r.act;
   const double* p = r.p;
   const double* pm = r.pm;
-  const T* ihx = r.ihx;
-  const T* igx = r.igx;
-  const T* fx = r.fx;
-  const T* fy0 = r.fy0;
-  const T* fy1 = r.fy1;
-  const T* fzl = r.fzl;
-  const T* fz1 = r.fz1;
+  const T* ihx = r.inv_width_x;
+  const T* igx = r.inv_centre_distance_x;
+  const T* flux_x = r.flux_x;
+  const T* flux_y_lo = r.flux_y_lo;
+  const T* flux_y_hi = r.flux_y_hi;
+  const T* flux_z_lo = r.flux_z_lo;
+  const T* flux_z_hi = r.flux_z_hi;
   T* out = r.out;
+  const T ihy = r.inv_width_y, ihz = r.inv_width_z, force_scale = r.inv_rho_width_yz;
+  const T igc = r.inv_centre_distance;
+  const T ka = stage.ka, kb = stage.kb, dt = stage.dt, pressure_dt = stage.pressure_dt;
 #pragma GCC ivdep
   for (int i = i0; i <= i1; ++i) {
     T rhs = T(0);
-    if constexpr (kF) rhs = static_cast<T>(f[i]) * w * ihx[i];
-    rhs -= (fx[i + 1] - fx[i]) * ihx[i];
-    rhs -= (fy1[i] - fy0[i]) * ihy;
-    rhs -= (fz1[i] - fzl[i]) * ihz;
+    if constexpr (kF) rhs = static_cast<T>(f[i]) * force_scale * ihx[i];
+    rhs -= (flux_x[i + 1] - flux_x[i]) * ihx[i];
+    rhs -= (flux_y_hi[i] - flux_y_lo[i]) * ihy;
+    rhs -= (flux_z_hi[i] - flux_z_lo[i]) * ihz;
     T v = kb * (q[i] + dt * rhs);
     if constexpr (kU0) v += ka * u0[i];
     if constexpr (kP) v -= pressure_dt * static_cast<T>(p[i] - pm[i]) * (C == 0 ? igx[i] : igc);
@@ -409,7 +428,7 @@ void update_row(const UpdateRow<T>& r, int i0, int i1, T ka, T kb, T dt, T press
 }
 
 template <class T>
-using UpdateRowFn = void (*)(const UpdateRow<T>&, int, int, T, T, T, T, T, T, T, T);
+using UpdateRowFn = void (*)(const UpdateRow<T>&, int, int, const StageTerms<T>&);
 
 template <class T, int C, bool kAct, bool kF>
 UpdateRowFn<T> update_row_variant(bool u0, bool pressure) {
@@ -438,8 +457,7 @@ void FlowSolverT<T>::momentum_component(double ka_d, double kb_d, double dt_d, b
   const T* A0 = m_u[0].data();
   const T* A1 = m_u[1].data();
   const T* A2 = m_u[2].data();
-  const T ka = static_cast<T>(ka_d), kb = static_cast<T>(kb_d), dt = static_cast<T>(dt_d);
-  const T pressure_dt = static_cast<T>(pressure_dt_d);
+  const StageTerms<T> stage{static_cast<T>(ka_d), static_cast<T>(kb_d), static_cast<T>(dt_d), static_cast<T>(pressure_dt_d)};
   const double* Fsrc = m_f[cu].data();
   const unsigned char* force_row = m_force_row[cu].data();
   const unsigned char* near = m_near_solid.data();
@@ -475,9 +493,9 @@ void FlowSolverT<T>::momentum_component(double ka_d, double kb_d, double dt_d, b
   lo[2] = std::max(lo[2], k0);
   hi[2] = std::min(hi[2], k1);
   if (lo[1] > hi[1] || lo[2] > hi[2]) return;
-  T* fx = m_row_x.data();
-  T* fy0 = m_row_y0.data();
-  T* fy1 = m_row_y1.data();
+  T* flux_x = m_row_x.data();
+  T* flux_y_lo = m_row_y0.data();
+  T* flux_y_hi = m_row_y1.data();
   // z fluxes of the low and high side of the current plane, per row.
   T* pz0 = m_plane_z0.data();
   T* pz1 = m_plane_z1.data();
@@ -489,27 +507,44 @@ void FlowSolverT<T>::momentum_component(double ka_d, double kb_d, double dt_d, b
   const UpdateRowFn<T> update_forced = update_row_variant<T, C, kSolid, true>(!first_stage, pressure_dt_d != 0.0);
   for (int k = lo[2]; k <= hi[2]; ++k) {
     flux_row<T, C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(lo[1] + o1)], uc.index(0, lo[1], k),
-                           lo[0], hi[0], fy0);
+                           lo[0], hi[0], flux_y_lo);
     for (int j = lo[1]; j <= hi[1]; ++j) {
       const std::size_t b = uc.index(0, j, k);
-      flux_row<T, C, 0, kSolid>(Q, A0, near, sC, 1, nu, id0.data() + o0, b, lo[0], hi[0] + 1, fx);
+      flux_row<T, C, 0, kSolid>(Q, A0, near, sC, 1, nu, id0.data() + o0, b, lo[0], hi[0] + 1, flux_x);
       flux_row<T, C, 1, kSolid>(Q, A1, near, sC, s1, nu, &id1[static_cast<std::size_t>(j + 1 + o1)],
-                             b + static_cast<std::size_t>(s1), lo[0], hi[0], fy1);
-      T* fzl = pz0 + row * static_cast<std::size_t>(j - jlo);
-      T* fz1 = pz1 + row * static_cast<std::size_t>(j - jlo);
+                             b + static_cast<std::size_t>(s1), lo[0], hi[0], flux_y_hi);
+      T* flux_z_lo = pz0 + row * static_cast<std::size_t>(j - jlo);
+      T* flux_z_hi = pz1 + row * static_cast<std::size_t>(j - jlo);
       flux_row<T, C, 2, kSolid>(Q, A2, near, sC, s2, nu, &id2[static_cast<std::size_t>(k + 1 + o2)],
-                             b + static_cast<std::size_t>(s2), lo[0], hi[0], fz1);
-      const T ihy = ih1[static_cast<std::size_t>(j + g)], ihz = ih2[static_cast<std::size_t>(k + g)];
-      const T w = inv_rho * ihy * ihz;
+                             b + static_cast<std::size_t>(s2), lo[0], hi[0], flux_z_hi);
+      const T inv_width_y = ih1[static_cast<std::size_t>(j + g)], inv_width_z = ih2[static_cast<std::size_t>(k + g)];
       // Pressure-gradient term of an intermediate stage (final-stage
       // projection): - pressure_dt (p_c - p_c-1) / centre distance.
       const double* Pr = m_p.data() + m_p.index(0, j, k);
-      const T igc = C == 1 ? m_inv_dxc_t[1][static_cast<std::size_t>(j + g)] : C == 2 ? m_inv_dxc_t[2][static_cast<std::size_t>(k + g)] : T(0);
+      const T inv_centre_distance = C == 1   ? m_inv_dxc_t[1][static_cast<std::size_t>(j + g)]
+                                    : C == 2 ? m_inv_dxc_t[2][static_cast<std::size_t>(k + g)]
+                                             : T(0);
       const bool forced = force_row[grid_row(uc, b)] != 0;
-      UpdateRow<T> ur{Q + b, U0 + b, Fsrc + b, act + b, Pr, Pr - m_p.stride(C), ih0.data() + g, m_inv_dxc_t[0].data() + g,
-                   fx, fy0, fy1, fzl, fz1, Unew + b};
-      (forced ? update_forced : update)(ur, lo[0], hi[0], ka, kb, dt, pressure_dt, w, ihy, ihz, igc);
-      std::swap(fy0, fy1);
+      const UpdateRow<T> ur{.q = Q + b,
+                            .u0 = U0 + b,
+                            .f = Fsrc + b,
+                            .act = act + b,
+                            .p = Pr,
+                            .pm = Pr - m_p.stride(C),
+                            .inv_width_x = ih0.data() + g,
+                            .inv_centre_distance_x = m_inv_dxc_t[0].data() + g,
+                            .flux_x = flux_x,
+                            .flux_y_lo = flux_y_lo,
+                            .flux_y_hi = flux_y_hi,
+                            .flux_z_lo = flux_z_lo,
+                            .flux_z_hi = flux_z_hi,
+                            .out = Unew + b,
+                            .inv_width_y = inv_width_y,
+                            .inv_width_z = inv_width_z,
+                            .inv_rho_width_yz = inv_rho * inv_width_y * inv_width_z,
+                            .inv_centre_distance = inv_centre_distance};
+      (forced ? update_forced : update)(ur, lo[0], hi[0], stage);
+      std::swap(flux_y_lo, flux_y_hi);
     }
     std::swap(pz0, pz1);
   }
@@ -602,8 +637,7 @@ void FlowSolverT<T>::outflow_faces() {
     VelocityField& u = m_u[du];
     const int n = m_block.axis[du].n;
     for (int s = 0; s < 2; ++s) {
-      const BoundaryKind kind = m_bc.kind[du][static_cast<std::size_t>(s)];
-      if (!m_comm.physical_boundary(d, s) || (kind != BoundaryKind::outflow && kind != BoundaryKind::open)) continue;
+      if (!pressure_outlet(d, s)) continue;
       int lo[3] = {0, 0, 0}, hi[3] = {m_block.nx() - 1, m_block.ny() - 1, m_block.nz() - 1};
       lo[d] = hi[d] = s == 0 ? 0 : n;
       // The mask has the velocity's layout: the boundary cell and the
@@ -731,10 +765,9 @@ void FlowSolverT<T>::open_face_pressure() {
     const int na = n[c];
     for (int s = 0; s < 2; ++s) {
       std::vector<double>& pf = m_face_p[cu][static_cast<std::size_t>(s)];
-      const BoundaryKind kind = m_bc.kind[cu][static_cast<std::size_t>(s)];
-      if (!m_comm.physical_boundary(c, s) || (kind != BoundaryKind::outflow && kind != BoundaryKind::open)) continue;
+      if (!pressure_outlet(c, s)) continue;
       pf.assign(static_cast<std::size_t>(n[d1]) * static_cast<std::size_t>(n[d2]), 0.0);
-      if (kind != BoundaryKind::open) continue;
+      if (m_bc.kind[cu][static_cast<std::size_t>(s)] != BoundaryKind::open) continue;
       const VelocityField& u = m_u[cu];
       for (int b = 0; b < n[d2]; ++b)
         for (int a = 0; a < n[d1]; ++a) {
@@ -912,8 +945,8 @@ double FlowSolverT<T>::max_velocity_gradient_per_s() const {
 }
 
 template <class T>
-double FlowSolverT<T>::net_boundary_outflow_m3ps() const {
-  double q = 0.0;
+template <class Fn>
+void FlowSolverT<T>::for_each_boundary_face(Fn&& fn) const {
   const auto& ax = m_block.axis;
   const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
   for (int d = 0; d < 3; ++d)
@@ -928,32 +961,22 @@ double FlowSolverT<T>::net_boundary_outflow_m3ps() const {
           idx[d2] = b;
           const double area = ax[static_cast<std::size_t>(d1)].width(a) * ax[static_cast<std::size_t>(d2)].width(b);
           const double un = m_u[static_cast<std::size_t>(d)](idx[0], idx[1], idx[2]);
-          q += (s == 0 ? -un : un) * area;
+          fn(s == 0 ? -un : un, area);
         }
     }
+}
+
+template <class T>
+double FlowSolverT<T>::net_boundary_outflow_m3ps() const {
+  double q = 0.0;
+  for_each_boundary_face([&](double outward, double area) { q += outward * area; });
   return m_comm.sum(q);
 }
 
 template <class T>
 double FlowSolverT<T>::inflow_m3ps() const {
   double q = 0.0;
-  const auto& ax = m_block.axis;
-  const int n[3] = {m_block.nx(), m_block.ny(), m_block.nz()};
-  for (int d = 0; d < 3; ++d)
-    for (int s = 0; s < 2; ++s) {
-      if (!m_comm.physical_boundary(d, s)) continue;
-      const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
-      for (int b = 0; b < n[d2]; ++b)
-        for (int a = 0; a < n[d1]; ++a) {
-          int idx[3];
-          idx[d] = s == 0 ? 0 : n[d];
-          idx[d1] = a;
-          idx[d2] = b;
-          const double area = ax[static_cast<std::size_t>(d1)].width(a) * ax[static_cast<std::size_t>(d2)].width(b);
-          const double un = m_u[static_cast<std::size_t>(d)](idx[0], idx[1], idx[2]);
-          q += std::max(0.0, s == 0 ? un : -un) * area;
-        }
-    }
+  for_each_boundary_face([&](double outward, double area) { q += std::max(0.0, -outward) * area; });
   return m_comm.sum(q);
 }
 

@@ -19,21 +19,21 @@
 // stages subtract the gradient of the last pressure, b_s dt grad p^n, which
 // keeps them divergence-free to O(dt) and costs one Poisson solve per step
 // instead of one per stage; the end-of-step field is discretely
-// divergence-free either way, and the final solve is warm-started from p^n). Sign: f is the force of the sources ON the air (N).
+// divergence-free either way, and the final solve is warm-started from p^n).
+// Sign: f is the force of the sources ON the air (N).
 //
 // Boundaries: per domain face inflow (velocity = wind), outflow (zero-
 // gradient velocity, p = 0), open (zero-gradient velocity; p = 0 where the
 // air leaves, total pressure 0 where it enters: p = -u_n^2 / 2 on a face
 // with inflow, the ambient air drawn in from rest), slip wall, no-slip wall,
 // periodic. "outflow" takes inflow at ambient static pressure, which lets
-// air enter with kinetic energy it was never given: in a long hover the
-// entrainment at the bottom face beside the wake grew into backflow until
-// the CFL limit stopped the run (docs/validation/cfd.md); "open" is the
-// far-field condition of the hover cases (OpenFOAM's totalPressure with
-// zero-gradient velocity). Solid cells
-// (staircase): faces touching a solid cell carry u = 0 (no penetration); the
-// tangential velocity in the first solid layer mirrors the fluid value
-// (+ for slip, - for no-slip surfaces), which sets the wall shear.
+// air enter with kinetic energy it was never given; "open" is the far-field
+// condition of the hover cases (OpenFOAM's totalPressure with zero-gradient
+// velocity; why, with the long-hover backflow that "outflow" let grow:
+// docs/cfd.md, "Boundaries"). Solid cells (staircase): faces touching a
+// solid cell carry u = 0 (no penetration); the tangential velocity in the
+// first solid layer mirrors the fluid value (+ for slip, - for no-slip
+// surfaces), which sets the wall shear.
 //
 // Precision: the velocity (and the RK stage buffers) is stored, and the
 // convection sweep computes, in T: float in the solver (FlowSolver), double
@@ -179,6 +179,12 @@ class FlowSolverT {
   void begin_ghost_fill();
   void end_ghost_fill();
   void apply_boundary(int axis);
+  // True on a domain face of this rank where the pressure is Dirichlet
+  // (outflow and open faces).
+  bool pressure_outlet(int axis, int side) const;
+  // fn(outward normal velocity (m/s), area (m^2)) for every face of this
+  // rank on the domain boundary, axis by axis, low side first.
+  template <class Fn> void for_each_boundary_face(Fn&& fn) const;
   void outflow_faces();
   void correct(double dte);
   int face_lo(int c) const;

@@ -528,31 +528,33 @@ bool MultigridPoisson::can_fuse() const {
   return m_settings.fused_smoother && m_physical[0][0] && m_physical[0][1] && m_physical[2][0] && m_physical[2][1];
 }
 
-double MultigridPoisson::smooth(Level& L, int sweeps, bool zero_guess, bool with_residual, double* initial) {
-  if (sweeps <= 0) return with_residual ? residual(L, L.p, L.res) : 0.0;
+double MultigridPoisson::smooth(Level& L, int sweeps, const SmoothOptions& options) {
+  if (sweeps <= 0) return options.leave_residual ? residual(L, L.p, L.res) : 0.0;
   if (can_fuse()) {
     double sum = 0.0;
     for (int s = 0; s < sweeps; ++s) {
-      const bool last = s + 1 == sweeps;
-      double* first = s == 0 ? initial : nullptr;
-      sum = L.separable ? smooth_fused<true>(L, zero_guess && s == 0, with_residual && last, first)
-                        : smooth_fused<false>(L, zero_guess && s == 0, with_residual && last, first);
+      // The first sweep starts where the caller said (and measures), the
+      // last leaves the residual.
+      const SmoothOptions sweep{.from_zero = options.from_zero && s == 0,
+                                .leave_residual = options.leave_residual && s + 1 == sweeps,
+                                .initial_sums = s == 0 ? options.initial_sums : nullptr};
+      sum = L.separable ? smooth_fused<true>(L, sweep) : smooth_fused<false>(L, sweep);
     }
     return sum;
   }
-  if (initial != nullptr) throw std::logic_error("MultigridPoisson::smooth: initial norms need the fused pass");
-  if (L.separable) smooth_two_pass<true>(L, sweeps, zero_guess);
-  else smooth_two_pass<false>(L, sweeps, zero_guess);
-  return with_residual ? residual(L, L.p, L.res) : 0.0;
+  if (options.initial_sums != nullptr) throw std::logic_error("MultigridPoisson::smooth: initial norms need the fused pass");
+  if (L.separable) smooth_two_pass<true>(L, sweeps, options.from_zero);
+  else smooth_two_pass<false>(L, sweeps, options.from_zero);
+  return options.leave_residual ? residual(L, L.p, L.res) : 0.0;
 }
 
 template <bool kSep>
-void MultigridPoisson::smooth_two_pass(Level& L, int sweeps, bool zero_guess) {
+void MultigridPoisson::smooth_two_pass(Level& L, int sweeps, bool from_zero) {
   for (int s = 0; s < sweeps; ++s)
     for (int colour = 0; colour < 2; ++colour) {
-      const bool from_zero = zero_guess && s == 0 && colour == 0;
+      const bool colour_from_zero = from_zero && s == 0 && colour == 0;
       for (int k = 0; k < L.n[2]; ++k)
-        for (int j = 0; j < L.n[1]; ++j) relax_row<kSep>(L, L.p.data(), j, k, colour, from_zero);
+        for (int j = 0; j < L.n[1]; ++j) relax_row<kSep>(L, L.p.data(), j, k, colour, colour_from_zero);
       fill_ghosts(L, L.p);
     }
 }
@@ -569,7 +571,9 @@ void MultigridPoisson::smooth_two_pass(Level& L, int sweeps, bool zero_guess) {
 // the pass ends and the halo is exchanged, and so do the residual rows next
 // to them.
 template <bool kSep>
-double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_residual, double* initial) {
+double MultigridPoisson::smooth_fused(Level& L, const SmoothOptions& options) {
+  const bool with_residual = options.leave_residual;
+  double* initial = options.initial_sums;
   const int ny = L.n[1], nz = L.n[2];
   const bool halo_lo = !m_physical[1][0], halo_hi = !m_physical[1][1];
   auto late_black = [&](int j) { return (halo_lo && j == 0) || (halo_hi && j == ny - 1); };
@@ -593,7 +597,7 @@ double MultigridPoisson::smooth_fused(Level& L, bool zero_guess, bool with_resid
       if (m + 1 < nz) measure(m + 1);
     }
     if (m < nz)
-      for (int j = 0; j < ny; ++j) relax_row<kSep>(L, P, j, m, 0, zero_guess);
+      for (int j = 0; j < ny; ++j) relax_row<kSep>(L, P, j, m, 0, options.from_zero);
     if (m >= 1 && m - 1 < nz)
       for (int j = 0; j < ny; ++j)
         if (!late_black(j)) relax_row<kSep>(L, P, j, m - 1, 1, false);
@@ -658,85 +662,149 @@ void MultigridPoisson::remove_mean(Level& L, Field3& f) {
     }
 }
 
+double MultigridPoisson::owned_dot(const Level& L, const Field3& a, const Field3& b) const {
+  double s = 0.0;
+  const double* A = a.data();
+  const double* B = b.data();
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) {
+      const std::size_t b0 = a.index(0, j, k);
+      for (int i = 0; i < L.n[0]; ++i) s += A[b0 + static_cast<std::size_t>(i)] * B[b0 + static_cast<std::size_t>(i)];
+    }
+  return m_comm.sum(s);
+}
+
+// Preconditioned conjugate gradients on level L's layout, the one CG of the
+// solver: the outer iteration (A, one V-cycle as the preconditioner,
+// flexible beta) and the coarsest level's solve (-A, Jacobi, classical beta)
+// differ only in `steps`:
+//   steps.apply(d, q)          q = the operator applied to d (fills d's ghosts)
+//   steps.precondition(v)      v.z = the preconditioner applied to v.r
+//   steps.breakdown(dq, rz)    stop before the update: (d, q) or (r, z) unusable
+//   steps.converged(rr)        stop after the update; rr = ||r||^2 over all ranks
+// Enters with v.x the initial guess and v.r its residual (0 in solid cells);
+// leaves the solution in v.x. Stops once `options.max_iterations`
+// preconditioner applications have run. With a flexible preconditioner,
+// beta = (z_new, r_new - r_old) / (z_old, r_old), with r_new - r_old =
+// -alpha q (Polak-Ribiere, so the non-symmetric V(1,2) cycle is a valid
+// preconditioner); otherwise beta = (z_new, r_new) / (z_old, r_old).
+template <class Steps>
+int MultigridPoisson::pcg(const Level& L, Krylov& v, const CgOptions& options, Steps&& steps) {
+  const auto& n = L.n;
+  auto owned = [&](auto&& fn) {
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j) {
+        const std::size_t b0 = v.x.index(0, j, k);
+        for (int i = 0; i < n[0]; ++i) fn(b0 + static_cast<std::size_t>(i));
+      }
+  };
+  int applications = 1;
+  steps.precondition(v);
+  v.d.raw() = v.z.raw();
+  double rz = owned_dot(L, v.r, v.z);
+  while (true) {
+    steps.apply(v.d, v.q);
+    const double dq = owned_dot(L, v.d, v.q);
+    if (steps.breakdown(dq, rz)) break;
+    const double alpha = rz / dq;
+    double* X = v.x.data();
+    double* R = v.r.data();
+    const double* D = v.d.data();
+    const double* Q = v.q.data();
+    const double* iD = L.inv_diag.data();
+    double rr = 0.0;
+    owned([&](std::size_t q) {
+      X[q] += alpha * D[q];
+      R[q] = iD[q] != 0.0 ? R[q] - alpha * Q[q] : 0.0;
+      rr += R[q] * R[q];
+    });
+    if (steps.converged(m_comm.sum(rr)) || applications >= options.max_iterations) break;
+    steps.precondition(v);
+    ++applications;
+    const double* Z = v.z.data();
+    double beta;
+    if (options.flexible) {
+      double zq = 0.0, rz_new = 0.0;
+      owned([&](std::size_t q) {
+        zq += Z[q] * Q[q];
+        rz_new += Z[q] * R[q];
+      });
+      double both[2] = {zq, rz_new};
+      m_comm.sum_in_place(both);
+      beta = -alpha * both[0] / rz;
+      rz = both[1];
+    } else {
+      const double rz_new = owned_dot(L, v.r, v.z);
+      beta = rz_new / rz;
+      rz = rz_new;
+    }
+    double* Dw = v.d.data();
+    owned([&](std::size_t q) { Dw[q] = Z[q] + beta * Dw[q]; });
+  }
+  return applications;
+}
+
 void MultigridPoisson::coarse_solve(Level& L) {
   if (m_direct) {
     coarse_solve_direct(L);
     return;
   }
   // Jacobi-preconditioned CG on A p = r (A is negative semi-definite: solve
-  // -A p = -r).
+  // -A p = -r, from p = 0).
   const auto& n = L.n;
   if (m_singular) remove_mean(L, L.r);
-  Krylov& cg = m_coarse_cg;
-  if (cg.x.size() != L.p.size())
-    for (Field3* f : {&cg.x, &cg.r, &cg.z, &cg.d, &cg.q}) *f = Field3(n[0], n[1], n[2], kG);
-  Field3& x = cg.x;
-  Field3& res = cg.r;
-  Field3& z = cg.z;
-  Field3& d = cg.d;
-  Field3& q = cg.q;
-  x.fill(0.0);
-  auto dot = [&](const Field3& a, const Field3& b) {
-    double s = 0.0;
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) s += a(i, j, k) * b(i, j, k);
-    return m_comm.sum(s);
-  };
+  Krylov& v = m_coarse_cg;
+  if (v.x.size() != L.p.size())
+    for (Field3* f : {&v.x, &v.r, &v.z, &v.d, &v.q}) *f = Field3(n[0], n[1], n[2], kG);
+  v.x.fill(0.0);
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) {
-        res(i, j, k) = L.inv_diag(i, j, k) != 0.0 ? -L.r(i, j, k) : 0.0;
-        z(i, j, k) = res(i, j, k) * L.inv_diag(i, j, k);
-        d(i, j, k) = z(i, j, k);
+      for (int i = 0; i < n[0]; ++i) v.r(i, j, k) = L.inv_diag(i, j, k) != 0.0 ? -L.r(i, j, k) : 0.0;
+  const double r0 = std::sqrt(owned_dot(L, v.r, v.r));
+  if (r0 > 0.0 && m_settings.coarse_max_iterations > 0) {
+    struct {
+      MultigridPoisson& mg;
+      Level& L;
+      double stop_norm;
+      void apply(Field3& d, Field3& q) {
+        mg.fill_ghosts(L, d);
+        apply_level(L, d, q);
+        for (double& x : q.raw()) x = -x;
       }
-  const double r0 = std::sqrt(dot(res, res));
-  double rz = dot(res, z);
-  for (int it = 0; it < m_settings.coarse_max_iterations && r0 > 0.0; ++it) {
-    fill_ghosts(L, d);
-    apply_level(L, d, q);
-    for (std::size_t m = 0; m < q.size(); ++m) q.raw()[m] = -q.raw()[m];
-    const double dq = dot(d, q);
-    if (dq <= 0.0) break;
-    const double alpha = rz / dq;
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
-          x(i, j, k) += alpha * d(i, j, k);
-          res(i, j, k) -= alpha * q(i, j, k);
-          z(i, j, k) = res(i, j, k) * L.inv_diag(i, j, k);
-        }
-    if (std::sqrt(dot(res, res)) <= m_settings.coarse_rel_tol * r0) break;
-    const double rz_new = dot(res, z);
-    const double beta = rz_new / rz;
-    rz = rz_new;
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) d(i, j, k) = z(i, j, k) + beta * d(i, j, k);
+      void precondition(Krylov& w) const {
+        for (int k = 0; k < L.n[2]; ++k)
+          for (int j = 0; j < L.n[1]; ++j)
+            for (int i = 0; i < L.n[0]; ++i) w.z(i, j, k) = w.r(i, j, k) * L.inv_diag(i, j, k);
+      }
+      // -A is positive semi-definite: (d, -A d) <= 0 ends the iteration.
+      static bool breakdown(double dq, double) { return dq <= 0.0; }
+      bool converged(double rr) const { return std::sqrt(rr) <= stop_norm; }
+    } steps{*this, L, m_settings.coarse_rel_tol * r0};
+    pcg(L, v, {.max_iterations = m_settings.coarse_max_iterations, .flexible = false}, steps);
   }
-  if (m_singular) remove_mean(L, x);
+  if (m_singular) remove_mean(L, v.x);
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i) L.p(i, j, k) = x(i, j, k);
+      for (int i = 0; i < n[0]; ++i) L.p(i, j, k) = v.x(i, j, k);
   fill_ghosts(L, L.p);
 }
 
-double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual, bool presmoothed) {
+double MultigridPoisson::vcycle(int l, const CycleOptions& options) {
   Level& L = m_levels[static_cast<std::size_t>(l)];
   if (l + 1 == static_cast<int>(m_levels.size())) {
     coarse_solve(L);
-    return with_residual ? residual(L, L.p, L.res) : 0.0;
+    return options.leave_residual ? residual(L, L.p, L.res) : 0.0;
   }
   // The residual to restrict: after pre-smoothing, or without it the
   // right-hand side itself (from p = 0) or the one the caller left in L.res.
+  // zero_guess: L.p is still taken as 0 (no pre-smoothing from zero).
+  bool zero_guess = options.start == CycleStart::zero;
   const Field3* res = &L.res;
-  if (m_settings.pre_sweeps > 0 && !presmoothed) {
-    smooth(L, m_settings.pre_sweeps, zero_guess, true);
+  if (m_settings.pre_sweeps > 0 && options.start != CycleStart::presmoothed) {
+    smooth(L, m_settings.pre_sweeps, {.from_zero = zero_guess, .leave_residual = true});
     zero_guess = false;
   } else if (zero_guess) {
     res = &L.r;
-  } else if (!residual_ready) {
-    residual(L, L.p, L.res);
   }
   Level& C = m_levels[static_cast<std::size_t>(l + 1)];
   const auto& fx = C.first[0];
@@ -765,7 +833,7 @@ double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, boo
         Cr[I] = CiD[I] != 0.0 ? sum : 0.0;
       }
     }
-  vcycle(l + 1, true, false, false);
+  vcycle(l + 1, {.start = CycleStart::zero});
   m_prolong_row.resize(static_cast<std::size_t>(C.n[0]) + 2);
   fill_ghosts(C, C.p);
   // Prolongation, row by row: the four coarse rows a finer row reads are
@@ -809,7 +877,7 @@ double MultigridPoisson::vcycle(int l, bool zero_guess, bool residual_ready, boo
   }
   fill_ghosts(L, L.p);
   const int post = l > 0 && m_settings.coarse_post_sweeps > 0 ? m_settings.coarse_post_sweeps : m_settings.post_sweeps;
-  return smooth(L, post, false, with_residual);
+  return smooth(L, post, {.leave_residual = options.leave_residual});
 }
 
 PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_tol, int max_cycles) {
@@ -833,7 +901,7 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   bool presmoothed = false;
   if (measure_in_pass) {
     double sums[2] = {0.0, 0.0};
-    local = smooth(L, m_settings.pre_sweeps, false, true, sums);
+    local = smooth(L, m_settings.pre_sweeps, {.leave_residual = true, .initial_sums = sums});
     m_comm.sum_in_place(sums);
     bnorm = std::sqrt(sums[0]);
     if (bnorm != 0.0) {
@@ -858,7 +926,8 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
         out.rel_residual = std::sqrt(m_comm.sum(local)) / bnorm;
         if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
       }
-      local = vcycle(0, false, true, true, presmoothed);
+      local = vcycle(0, {.start = presmoothed ? CycleStart::presmoothed : CycleStart::guess_with_residual,
+                         .leave_residual = true});
       presmoothed = false;
       ++out.cycles;
     }
@@ -872,11 +941,9 @@ PoissonResult MultigridPoisson::solve(Field3& p, const Field3& rhs, double rel_t
   return out;
 }
 
-// Flexible conjugate gradients (Polak-Ribiere beta, so the non-symmetric
-// V(1,2) cycle is a valid preconditioner) on A x = b with one V-cycle per
-// iteration. A and the cycle are both negative definite, which leaves the CG
-// coefficients unchanged. Enters with L.p = x0 (ghosts filled) and L.r = b;
-// leaves x in L.p.
+// Flexible CG around one V-cycle (pcg). A and the cycle are both negative
+// definite, which leaves the CG coefficients unchanged. Enters with L.p = x0
+// (ghosts filled) and L.r = b; leaves x in L.p.
 void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out) {
   Level& L = m_levels[0];
   Krylov& K = m_krylov;
@@ -886,72 +953,34 @@ void MultigridPoisson::krylov(double bnorm, double rel_tol, int max_cycles, Pois
   // The level-0 arrays and the CG vectors share one layout: storage is
   // swapped, not copied (x takes the initial guess, ghosts filled).
   std::swap(K.x.raw(), L.p.raw());
-  const auto& n = L.n;
-  auto owned = [&](auto&& fn) {
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j) {
-        const std::size_t b0 = K.x.index(0, j, k);
-        for (int i = 0; i < n[0]; ++i) fn(b0 + static_cast<std::size_t>(i));
-      }
-  };
-  auto dot = [&](const Field3& a, const Field3& c) {
-    double s = 0.0;
-    const double* A = a.data();
-    const double* C = c.data();
-    owned([&](std::size_t q) { s += A[q] * C[q]; });
-    return m_comm.sum(s);
-  };
   // r = b - A x (L.r holds b until the first preconditioning; 0 in solid cells).
   out.rel_residual = std::sqrt(m_comm.sum(residual(L, K.x, K.r))) / bnorm;
-  // z = M r: one V-cycle from zero on the right-hand side r.
-  // The cycle only reads level 0's right-hand side, so r is lent to it.
-  auto precondition = [&] {
-    std::swap(L.r.raw(), K.r.raw());
-    vcycle(0, true, false, false);
-    if (m_singular) remove_mean(L, L.p);
-    std::swap(L.r.raw(), K.r.raw());
-    std::swap(K.z.raw(), L.p.raw());
-    ++out.cycles;
-  };
-  if (out.rel_residual > rel_tol && out.cycles < max_cycles) {
-    precondition();
-    K.d.raw() = K.z.raw();
-    double rz = dot(K.r, K.z);
-    while (true) {
-      fill_ghosts(L, K.d);
-      apply_level(L, K.d, K.q);
-      const double dq = dot(K.d, K.q);
-      if (dq == 0.0 || rz == 0.0) break;
-      const double alpha = rz / dq;
-      double* X = K.x.data();
-      double* R = K.r.data();
-      const double* D = K.d.data();
-      const double* Q = K.q.data();
-      const double* iD = L.inv_diag.data();
-      double rr = 0.0;
-      owned([&](std::size_t q) {
-        X[q] += alpha * D[q];
-        R[q] = iD[q] != 0.0 ? R[q] - alpha * Q[q] : 0.0;
-        rr += R[q] * R[q];
-      });
-      out.rel_residual = std::sqrt(m_comm.sum(rr)) / bnorm;
-      if (out.rel_residual <= rel_tol || out.cycles >= max_cycles) break;
-      precondition();
-      // Flexible (Polak-Ribiere) beta: (z_new, r_new - r_old) / (z_old, r_old),
-      // with r_new - r_old = -alpha q.
-      double zq = 0.0, rz_new = 0.0;
-      const double* Z = K.z.data();
-      owned([&](std::size_t q) {
-        zq += Z[q] * Q[q];
-        rz_new += Z[q] * R[q];
-      });
-      double both[2] = {zq, rz_new};
-      m_comm.sum_in_place(both);
-      const double beta = -alpha * both[0] / rz;
-      rz = both[1];
-      double* Dw = K.d.data();
-      owned([&](std::size_t q) { Dw[q] = Z[q] + beta * Dw[q]; });
-    }
+  if (out.rel_residual > rel_tol && max_cycles > 0) {
+    struct {
+      MultigridPoisson& mg;
+      Level& L;
+      double bnorm, rel_tol;
+      PoissonResult& out;
+      void apply(Field3& d, Field3& q) {
+        mg.fill_ghosts(L, d);
+        apply_level(L, d, q);
+      }
+      // z = M r: one V-cycle from zero on the right-hand side r. The cycle
+      // only reads level 0's right-hand side, so r is lent to it.
+      void precondition(Krylov& v) {
+        std::swap(L.r.raw(), v.r.raw());
+        mg.vcycle(0, {.start = CycleStart::zero});
+        if (mg.m_singular) mg.remove_mean(L, L.p);
+        std::swap(L.r.raw(), v.r.raw());
+        std::swap(v.z.raw(), L.p.raw());
+      }
+      static bool breakdown(double dq, double rz) { return dq == 0.0 || rz == 0.0; }
+      bool converged(double rr) {
+        out.rel_residual = std::sqrt(rr) / bnorm;
+        return out.rel_residual <= rel_tol;
+      }
+    } steps{*this, L, bnorm, rel_tol, out};
+    out.cycles = pcg(L, K, {.max_iterations = max_cycles, .flexible = true}, steps);
   }
   std::swap(L.p.raw(), K.x.raw());
   fill_ghosts(L, L.p);

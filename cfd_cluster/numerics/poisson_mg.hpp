@@ -11,9 +11,10 @@
 //   the projected field is discretely divergence-free to the solver tolerance.
 //
 // Outer iteration: flexible conjugate gradients with one V-cycle as the
-// preconditioner (default), or the V-cycle as a stationary iteration. On the
-// benchmark hover at t = 10 s (wake in the stretched far field) the cycle
-// alone needed 6.2 cycles per solve to reach 1e-3, with CG around it 3.8.
+// preconditioner (default), or the V-cycle as a stationary iteration. One
+// preconditioned-CG template (pcg in poisson_mg.cpp) serves this outer
+// iteration and the coarsest level's Jacobi-CG solve. The cycle counts of
+// both on the benchmark hover: docs/cfd.md ("Performance").
 //
 // Cycle: V(pre, post), default V(1, 2), with red-black Gauss-Seidel (colour
 // by global index parity, so the sweep is independent of the decomposition),
@@ -24,17 +25,14 @@
 // Coarsening (MgSettings::semi_coarsening_ratio): along each axis, a pair of
 // neighbouring cells is merged only where both are at most `ratio` times the
 // level's spacing h_l = 2^l h_0 (h_0 the smallest width of the grid); larger
-// cells are carried to the coarser level unchanged. On the stretched far field this keeps the
-// weakly coupled direction fine where the point smoother cannot damp the
-// error along it (a cell 1.2 m x 1.2 m x 5.1 m couples 18 times more weakly
-// along z than along x and y), so those error modes are reduced on the next
-// level instead of being lost; each level's cells come closer to cubes. With
-// full coarsening (ratio 0: every pair merged) the point smoother lost its
-// rate there: on the benchmark grid the V(1,2) cycle reduced the error by
-// 0.69 per cycle (0.14 on a uniform grid of the same size), and the
-// developed hover wake needed 2.3 cycles per step against 1.2 from rest;
-// with ratio 1.4 the cycle reduces the error by 0.19 per cycle there and
-// the developed wake needs 1.0 cycle per step.
+// cells are carried to the coarser level unchanged. On the stretched far
+// field this keeps the weakly coupled direction fine where the point
+// smoother cannot damp the error along it (a cell 1.2 m x 1.2 m x 5.1 m
+// couples 18 times more weakly along z than along x and y), so those error
+// modes are reduced on the next level instead of being lost; each level's
+// cells come closer to cubes. With full coarsening (ratio 0: every pair
+// merged) the point smoother loses its rate there (the measured factors per
+// cycle: docs/cfd.md, "Semi-coarsening").
 // A pair never straddles a rank boundary, so every rank coarsens its own
 // cells. The coarsest level (below MgSettings::coarse_max_cells cells, or
 // where nothing merges) is solved directly (sparse Cholesky, LDL^T, of the
@@ -152,24 +150,56 @@ class MultigridPoisson {
     double omega = 1.0;  // relaxation factor of this level's smoother
   };
 
+  // Flexible-CG vectors (level-0 layout): solution, residual,
+  // preconditioned residual, search direction, A d.
+  struct Krylov { Field3 x, r, z, d, q; };
+
   void build_coefficients(Level& L);
-  // `sweeps` red-black Gauss-Seidel sweeps on L.p; zero_guess: L.p is taken
-  // as 0 (its contents are not read). with_residual: afterwards L.res holds
-  // L.r - A L.p and the return value is this rank's sum of its squares (0
-  // otherwise).
-  // initial (fused pass only): adds this rank's sum of rhs^2 and of the
-  // starting guess's residual^2 to initial[0] and initial[1].
-  double smooth(Level& L, int sweeps, bool zero_guess, bool with_residual, double* initial = nullptr);
+  // What a smoothing pass starts from and what it leaves.
+  struct SmoothOptions {
+    bool from_zero = false;  // L.p taken as 0 (its contents are not read)
+    // Afterwards L.res holds L.r - A L.p and smooth returns this rank's sum
+    // of its squares (0 otherwise).
+    bool leave_residual = false;
+    // Fused pass only: adds this rank's sum of rhs^2 and of the starting
+    // guess's residual^2 to initial_sums[0] and [1].
+    double* initial_sums = nullptr;
+  };
+  // `sweeps` red-black Gauss-Seidel sweeps on L.p.
+  double smooth(Level& L, int sweeps, const SmoothOptions& options);
   // out = L.r - A p on fluid cells (0 in solid cells); returns this rank's
   // sum of out^2.
   static double residual(const Level& L, const Field3& p, Field3& out);
-  // One V-cycle on level l from L.p (or from zero, without reading L.p);
-  // residual_ready: L.res holds the residual of L.p (read when the cycle has
-  // no pre-smoothing). with_residual: leaves the new residual in L.res and
-  // returns this rank's sum of its squares (else 0).
-  // presmoothed: the level's pre-smoothing is done and L.res holds its residual.
-  double vcycle(int l, bool zero_guess, bool residual_ready, bool with_residual, bool presmoothed = false);
+  // Where a V-cycle starts.
+  enum class CycleStart {
+    zero,                 // from p = 0 (L.p is not read)
+    guess_with_residual,  // from L.p, whose residual L.res holds (read when the cycle has no pre-smoothing)
+    presmoothed,          // from L.p with the level's pre-smoothing done and its residual in L.res
+  };
+  struct CycleOptions {
+    CycleStart start = CycleStart::zero;
+    // Leave the new residual in L.res and return this rank's sum of its
+    // squares (else 0).
+    bool leave_residual = false;
+  };
+  // One V-cycle on level l.
+  double vcycle(int l, const CycleOptions& options);
+  // The outer flexible CG (MgSettings::krylov): L.p the initial guess and the
+  // result, L.r the right-hand side.
   void krylov(double bnorm, double rel_tol, int max_cycles, PoissonResult& out);
+  struct CgOptions {
+    int max_iterations = 0;  // preconditioner applications
+    // Flexible (Polak-Ribiere) beta, for a preconditioner that is not a fixed
+    // linear operator (the V-cycle); false: the classical (Fletcher-Reeves)
+    // beta of a fixed one (Jacobi).
+    bool flexible = false;
+  };
+  // Preconditioned CG on level L's layout from v.x with its residual in v.r
+  // (see poisson_mg.cpp); returns the preconditioner applications.
+  template <class Steps>
+  int pcg(const Level& L, Krylov& v, const CgOptions& options, Steps&& steps);
+  // Sum over this level's owned cells of a * b, over all ranks.
+  double owned_dot(const Level& L, const Field3& a, const Field3& b) const;
   void coarse_solve(Level& L);
   void setup_coarse_direct();
   void coarse_solve_direct(Level& L);
@@ -188,10 +218,10 @@ class MultigridPoisson {
   // of a sweep from p = 0 (neighbours not read).
   template <bool kSep> static void relax_row(const Level& L, double* P, int j, int k, int colour, bool from_zero);
   // The two-pass sweep (each colour over the whole level, halos between).
-  template <bool kSep> void smooth_two_pass(Level& L, int sweeps, bool zero_guess);
+  template <bool kSep> void smooth_two_pass(Level& L, int sweeps, bool from_zero);
   // One sweep in one pass along z (red in plane m, black in plane m - 1,
   // the residual in plane m - 2), the rows beside a y halo finished after it.
-  template <bool kSep> double smooth_fused(Level& L, bool zero_guess, bool with_residual, double* initial);
+  template <bool kSep> double smooth_fused(Level& L, const SmoothOptions& options);
   bool can_fuse() const;
 
   BlockComm& m_comm;
@@ -200,9 +230,6 @@ class MultigridPoisson {
   std::array<std::array<bool, 2>, 3> m_physical{};
   std::vector<Level> m_levels;
   bool m_singular = false;
-  // Flexible-CG vectors (level-0 layout): solution, residual,
-  // preconditioned residual, search direction, A d.
-  struct Krylov { Field3 x, r, z, d, q; };
   Krylov m_krylov;
   Krylov m_coarse_cg;  // the coarsest level's CG vectors (its own layout)
   struct CoarseDirect;  // the factored coarsest operator (poisson_mg.cpp)
