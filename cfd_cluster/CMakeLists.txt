@@ -1,9 +1,11 @@
 # CFD cluster: the solver libraries and the pilcfd-cfd-solver executable.
-#   grid/      stretched tensor-product axes, rank blocks
+#   grid/      stretched tensor-product axes, rank blocks, the derived grids
+#              and pilcfd-grid
 #   numerics/  fields, Poisson multigrid, the Navier-Stokes step (no MPI)
 #   geometry/  cell blocking from primitives
 #   sources/   actuator-disk sources, cell search, deposition, sampling
-#   parallel/  MPI decomposition and halo exchange, hypre cross-check
+#   validation/ pilcfd-ground-effect and the validation script
+#   parallel/  MPI decomposition and halo exchange
 #   io/        checkpoint, VTK, slices, HDF5 airwake database
 #   app/       scenario parsing, the solver's time loop, the executable
 #   bridge/    the coupled loop: the exchange (plain), the solver ranks' side
@@ -25,9 +27,24 @@ if(PILCFD_CFD_VELOCITY_DOUBLE)
   target_compile_definitions(pilcfd_cfd_core PUBLIC PILCFD_CFD_VELOCITY_DOUBLE)
 endif()
 
-add_library(pilcfd_cfd_parallel STATIC parallel/mpi_comm.cpp parallel/hypre_poisson.cpp)
+# The grids derived from the benchmark grid (grid/derived_grids.hpp) and
+# pilcfd-grid, which writes them (data/bench/, the validation cases); no
+# contraction, so the node files are the same on every machine.
+add_library(pilcfd_cfd_derived_grids STATIC grid/derived_grids.cpp)
+target_link_libraries(pilcfd_cfd_derived_grids PUBLIC pilcfd_cfd_core PRIVATE pilcfd_warnings)
+target_compile_options(pilcfd_cfd_derived_grids PRIVATE -ffp-contract=off)
+add_executable(pilcfd-grid grid/pilcfd_grid.cpp)
+target_link_libraries(pilcfd-grid PRIVATE pilcfd_cfd_derived_grids CLI11::CLI11 pilcfd_warnings)
+# The ground-effect references of pilcfd/common/ground_effect.hpp as JSON
+# (read by validation/run_validation.py).
+add_executable(pilcfd-ground-effect validation/ground_effect_references.cpp)
+target_link_libraries(pilcfd-ground-effect PRIVATE pilcfd::common CLI11::CLI11 nlohmann_json::nlohmann_json pilcfd_warnings)
+
+# MPI decomposition and halo exchange (the hypre cross-check is test support:
+# tests/cfd_cluster/parallel/).
+add_library(pilcfd_cfd_parallel STATIC parallel/mpi_comm.cpp)
 add_library(pilcfd::cfd_parallel ALIAS pilcfd_cfd_parallel)
-target_link_libraries(pilcfd_cfd_parallel PUBLIC pilcfd_cfd_core MPI::MPI_CXX HYPRE::HYPRE PRIVATE pilcfd_warnings)
+target_link_libraries(pilcfd_cfd_parallel PUBLIC pilcfd_cfd_core MPI::MPI_CXX PRIVATE pilcfd_warnings)
 
 add_library(pilcfd_cfd_io STATIC io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/airwake_hdf5.cpp)
 add_library(pilcfd::cfd_io ALIAS pilcfd_cfd_io)

@@ -15,9 +15,8 @@ MpiComm::MpiComm(MPI_Comm world, const std::array<int, 3>& gn, const std::array<
   // longer axes, and on equal lengths to y, then z, then x. The halo planes
   // of a y or z split are contiguous rows in memory (an x split's are
   // strided single values), and a y split cuts a rotor disk at the centre
-  // of the horizontal domain in half: with 2 ranks split along z (the
-  // earlier order) the whole disk, its sources and its sampling fell on one
-  // rank.
+  // of the horizontal domain in half, where a z split would put the whole
+  // disk, its sources and its sampling on one rank.
   std::array<int, 3> order{1, 2, 0};
   for (int a = 0; a < 3; ++a)
     for (int b = a + 1; b < 3; ++b)

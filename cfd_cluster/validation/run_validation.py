@@ -7,12 +7,12 @@
 
 Cases (the solver's prescribed uniform disk: 16,000 lb, R = 26.83 ft, or no
 sources), all generated here from scenarios/cfd_hover_oge_4ft.toml and the
-grids of cfd_cluster/validation/grids.py:
+grids pilcfd-grid writes (cfd_cluster/grid/derived_grids.hpp):
   hover OGE          the benchmark grid extended to +-500 ft (the reference;
                      the benchmark's +-250 ft domain and a +-750 ft one show
                      the far-field effect), "open" far-field faces
   ground effect      rotor heights z/R = 0.55 .. 1.75 above a ground that is
-                     the domain's z_min face (grids.py ground: a node at the
+                     the domain's z_min face (pilcfd-grid ground: a node at the
                      ground height), x, y as the reference
   factors            at z/R = 0.73: the ground wall (slip, the
                      image system of Cheeseman-Bennett, against no-slip);
@@ -25,9 +25,12 @@ grids of cfd_cluster/validation/grids.py:
   tolerance          OGE and z/R = 0.55 at poisson_rel_tol 1e-3
   backward step      scenarios/cfd_bfs_step.toml
 Every number in the report is read from the solver's JSON results; nothing
-is typed in. The script exits 1 when a comparison it prints as not agreeing
-lies outside its stated band (the bands are printed beside each). Needs
-/usr/bin/python3 with matplotlib and numpy.
+is typed in; the ground-effect references come from pilcfd-ground-effect
+(common/include/pilcfd/common/ground_effect.hpp, their one definition). The
+script exits 1 when a comparison it prints as not agreeing lies outside its
+stated band (the bands are printed beside each). Needs /usr/bin/python3 with
+matplotlib and numpy, and pilcfd-grid and pilcfd-ground-effect built beside
+the solver (or in --tools).
 """
 import argparse
 import concurrent.futures
@@ -36,7 +39,6 @@ import json
 import math
 import os
 import subprocess
-import sys
 import tomllib
 
 import matplotlib
@@ -44,9 +46,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import grids  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 DOCS = os.path.join(ROOT, "docs", "validation")
@@ -76,17 +75,41 @@ BAND_TOLERANCE = 2e-3     # poisson_rel_tol 1e-2 against 1e-3 (and one multigrid
 BAND_BFS_H = (4.0, 8.0)   # plausibility band of this coarse, uniform-inflow step case
 
 
+# ------------------------------------------------------------- C++ tools ---
+# pilcfd-grid writes the node files, pilcfd-ground-effect prints the
+# references; both are built beside the solver (main sets TOOLS).
+TOOLS = None
+PLOT_HEIGHTS = np.linspace(0.5, 2.0, 150)  # z/R of the reference curves in the figure
+
+
+def tool(name):
+    return os.path.join(TOOLS, name)
+
+
 # ------------------------------------------------- ground-effect references --
-# docs/fdm.md, section "Ground-effect references" (one definition for the
-# flight model and this report); z is the rotor height above the ground.
+# docs/fdm.md, section "Ground-effect references": the one definition for the
+# flight model and this report, in common/include/pilcfd/common/ground_effect.hpp;
+# z is the rotor height above the ground. The values at every z/R the report
+# uses, read once from pilcfd-ground-effect.
+REFERENCES = {}
+
+
+def load_ground_effect_references(heights):
+    """P_IGE / P_OGE at constant thrust, Cheeseman-Bennett and Hayden, for each z/R."""
+    heights = [float(z) for z in heights]
+    out = subprocess.run([tool("pilcfd-ground-effect"), *[repr(z) for z in heights]], capture_output=True, text=True,
+                         check=True).stdout
+    REFERENCES.update(zip(heights, json.loads(out)))
+
+
 def cheeseman_bennett(zr):
     """Constant-thrust form: P_IGE / P_OGE = 1 - (R / 4z)^2."""
-    return 1.0 - (1.0 / (4.0 * zr)) ** 2
+    return REFERENCES[float(zr)]["cheeseman_bennett_power_ratio"]
 
 
 def hayden(zr):
     """P_IGE / P_OGE = 1 / (0.9926 + 0.0379 (2R / z)^2), clamped to <= 1."""
-    return min(1.0, 1.0 / (0.9926 + 0.0379 * (2.0 / zr) ** 2))
+    return REFERENCES[float(zr)]["hayden_power_ratio"]
 
 
 # ------------------------------------------------------------------ cases ---
@@ -190,8 +213,13 @@ def run_case(solver, c, work):
 
 
 def node_file(work, name, kind, arg, extend=None, refine=None, grow=None):
+    """The node file of validation grid `name` (pilcfd-grid [options] kind arg)."""
     path = os.path.join(work, f"grid_{name}.txt")
-    grids.write_nodes(path, grids.make(kind, arg, extend, refine, grow), f"validation grid {name}")
+    options = []
+    for flag, value in (("--extend", extend), ("--refine", refine), ("--grow", grow)):
+        if value:
+            options += [flag, repr(value)]
+    subprocess.run([tool("pilcfd-grid"), *options, kind, repr(arg), path], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
     return path
 
 
@@ -236,7 +264,7 @@ def build_cases(work):
     # 1.75 cells apart at the tip on the 4 ft core, 3.5 on the 2 ft one). OGE
     # on the +-500 ft domain (on +-250 ft the finer grids' bottom exit drifts
     # before the criterion is met): the reference grid for 4 ft, the refined
-    # core grown to +-500 ft (grids.py --grow) for the finer ones. Ground
+    # core grown to +-500 ft (pilcfd-grid --grow) for the finer ones. Ground
     # effect: 4 ft on the sweep's +-500 ft grid (on +-250 ft it ran away under
     # the disk edge at 26.7 s), the finer ones on the +-250 ft cut grids
     # (converged there; at 4 ft the two domains give the same z/R = 0.73
@@ -418,9 +446,13 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "validation"))
     ap.add_argument("--jobs", type=int, default=2, help="cases run at once (1 rank each)")
     ap.add_argument("--double-solver", help="the double-velocity solver (default: built here in build/double-velocity)")
+    ap.add_argument("--tools", help="folder of pilcfd-grid and pilcfd-ground-effect (default: the solver's)")
     ap.add_argument("--from-results", metavar="JSON",
                     help="write the report from an earlier run's results.json (the work folder must hold its slices)")
     args = ap.parse_args()
+    global TOOLS
+    TOOLS = args.tools or os.path.dirname(os.path.abspath(args.solver))
+    load_ground_effect_references([*HEIGHTS, STUDY_HEIGHT, *PLOT_HEIGHTS])
     os.makedirs(args.work, exist_ok=True)
     os.makedirs(DOCS, exist_ok=True)
     cases = build_cases(args.work)
@@ -484,7 +516,7 @@ def main():
         ige.append({"z_over_R": zr, "v": v, "err": e, "conv": c, "ratio": v / v_oge,
                     "ratio_err": math.hypot(e / v_oge, v * e_oge / v_oge ** 2),
                     "cb": cheeseman_bennett(zr), "hayden": hayden(zr)})
-    zz = np.linspace(0.5, 2.0, 150)
+    zz = PLOT_HEIGHTS
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     ax.plot(zz, [hayden(z) for z in zz], "k-", label="Hayden (clamped at 1)")
     ax.plot(zz, [cheeseman_bennett(z) for z in zz], "k--", label="Cheeseman-Bennett, constant thrust")
@@ -561,7 +593,7 @@ def main():
     w("")
     w("## Ground effect: induced power against rotor height")
     w("")
-    w(f"The same disk and far field, the ground the domain's z_min face: cfd_cluster/validation/grids.py puts a grid node "
+    w(f"The same disk and far field, the ground the domain's z_min face: pilcfd-grid (cfd_cluster/grid/derived_grids.hpp) puts a grid node "
       f"exactly at the ground height (uniform cells of the core spacing from the ground up to the top of the core), so the "
       f"rotor height is the requested one. Slip ground (the image system Cheeseman-Bennett assumes), {IGE_S:.0f} s per height. "
       "At constant thrust the induced power is T times the mean disk inflow, so P_IGE / P_OGE = v_IGE / v_OGE (the reference "
@@ -613,7 +645,7 @@ def main():
     w("## Grid and Gaussian-width study")
     w("")
     w(f"OGE and z/R = {STUDY_HEIGHT} on the benchmark grid (+-250 ft, 4 ft core, 373,248 cells) and on it remapped to 104 "
-      f"and 144 cells per axis (grids.py refined: 2.75 ft and 2 ft cores; the far-field grading kept), the ground case on "
+      f"and 144 cells per axis (pilcfd-grid refined: 2.75 ft and 2 ft cores; the far-field grading kept), the ground case on "
       f"the same grids cut at the ground; eps in local cells. OGE to {STUDY_OGE_S:.0f} s (converged, before the +-250 ft "
       f"domain's bottom exit grows unsteady), ground effect {STUDY_IGE_S:.0f} s (on this domain the outwash recirculates and "
       "runs away after about 30 s).")
@@ -637,7 +669,7 @@ def main():
     w("")
     w("The same, eps = 2 cells, with the source lattice refined with the grid (n_psi azimuths instead of 24, so that the "
       "points at the tip are at most about one core cell apart). OGE on the +-500 ft domain: the reference grid at 4 ft, "
-      "the refined core continued outward to +-500 ft with cells growing by 1.1 (grids.py --grow 500) at 2.75 ft "
+      "the refined core continued outward to +-500 ft with cells growing by 1.1 (pilcfd-grid --grow 500) at 2.75 ft "
       f"({results['study_oge_2p8ft_eps2_lat72']['cells']:,} cells) and 2 ft "
       f"({results['study_oge_2ft_eps2_lat96']['cells']:,} cells), {STUDY_OGE_S:.0f} s. Ground effect: the 4 ft run on "
       f"the sweep's +-500 ft grid for {IGE_S:.0f} s (on +-250 ft it ran away under the disk edge at 26.7 s, stopped by "

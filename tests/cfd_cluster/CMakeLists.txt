@@ -2,16 +2,25 @@
 # functional tests run the MPI layer on 1 and 2 ranks through mpiexec.
 set(CFD_TEST_DEFS PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-pilcfd_add_gtest(NAME test_cfd_grid SOURCES grid_test.cpp LIBS pilcfd::cfd_core LABELS unit)
+# Tests mirror cfd_cluster/: grid/, numerics/, sources/, parallel/.
+# grid/: the axes, the blocks, the derived grids (against data/bench/).
+pilcfd_add_gtest(NAME test_cfd_grid SOURCES grid/grid_test.cpp grid/derived_grids_test.cpp
+                 LIBS pilcfd_cfd_derived_grids LABELS unit)
 target_compile_definitions(test_cfd_grid PRIVATE ${CFD_TEST_DEFS})
-pilcfd_add_gtest(NAME test_cfd_numerics SOURCES poisson_test.cpp flow_test.cpp sources_test.cpp
+# numerics/ (the multigrid, the flow solver) and sources/ (disk, deposition,
+# sampling) on one block.
+pilcfd_add_gtest(NAME test_cfd_numerics SOURCES numerics/poisson_test.cpp numerics/flow_test.cpp sources/sources_test.cpp
                  LIBS pilcfd::cfd_core LABELS unit TIMEOUT 300)
 target_include_directories(test_cfd_numerics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(test_cfd_numerics PRIVATE $<$<CONFIG:Release>:-O3>)
 
+# parallel/: the hypre PFMG cross-check of the multigrid, test support only
+# (the product links no hypre).
+add_library(pilcfd_test_hypre_poisson STATIC parallel/hypre_poisson.cpp)
+target_link_libraries(pilcfd_test_hypre_poisson PUBLIC pilcfd::cfd_parallel HYPRE::HYPRE PRIVATE pilcfd_warnings)
 # 2-rank functional tests (MPI main from tests/mpi).
-add_executable(test_cfd_mpi mpi_test.cpp)
-target_link_libraries(test_cfd_mpi PRIVATE pilcfd::cfd_app pilcfd_mpi_gtest_main pilcfd_warnings)
+add_executable(test_cfd_mpi parallel/mpi_test.cpp)
+target_link_libraries(test_cfd_mpi PRIVATE pilcfd::cfd_app pilcfd_test_hypre_poisson pilcfd_mpi_gtest_main pilcfd_warnings)
 target_compile_definitions(test_cfd_mpi PRIVATE PILCFD_TEST_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 add_test(NAME cfd.mpi_two_ranks
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_cfd_mpi>)
@@ -39,12 +48,12 @@ pilcfd_add_gtest(NAME test_cfd_source_file SOURCES source_file_test.cpp LIBS pil
 
 # The search (three methods select the same cells) and the cloud-in-cell
 # deposition (conservation, continuity, the momentum equation).
-pilcfd_add_gtest(NAME test_cfd_search_deposit SOURCES search_test.cpp deposit_test.cpp
+pilcfd_add_gtest(NAME test_cfd_search_deposit SOURCES sources/search_test.cpp sources/deposit_test.cpp
                  LIBS pilcfd::cfd_core LABELS unit)
 target_include_directories(test_cfd_search_deposit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Cloud-in-cell deposition across a block interface, 2 ranks.
-add_executable(test_cfd_deposit_mpi deposit_mpi_test.cpp)
+add_executable(test_cfd_deposit_mpi parallel/deposit_mpi_test.cpp)
 target_link_libraries(test_cfd_deposit_mpi PRIVATE pilcfd::cfd_parallel pilcfd_mpi_gtest_main pilcfd_warnings)
 add_test(NAME cfd.deposit_two_ranks
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_cfd_deposit_mpi>)

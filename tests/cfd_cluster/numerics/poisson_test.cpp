@@ -296,9 +296,16 @@ TEST(PoissonMultigrid, FusedSmootherMatchesTwoPassBitwise) {
           differ += fused(i, j, k) != two(i, j, k);
           scale = std::max(scale, std::fabs(two(i, j, k)));
         }
+    std::printf("%s: relative residual after 3 cycles %.3e (fused) %.3e (two-pass)\n", v.name, res[0], res[1]);
     EXPECT_EQ(differ, 0) << v.name;
     EXPECT_GT(scale, 0.0) << v.name;
-    EXPECT_GT(res[1], 0.0) << v.name;
+    // The three cycles did multigrid work (a V-cycle reduces the residual by
+    // 0.2 or better here: below 0.2^3) and stopped well above round-off
+    // (about 1e-15 of ||rhs||), so the bitwise agreement is of two
+    // iterations in progress, not of two solutions both converged to
+    // round-off.
+    EXPECT_LT(res[1], 8e-3) << v.name;
+    EXPECT_GT(res[1], 1e-10) << v.name;
     EXPECT_NEAR(res[0], res[1], 1e-12 * res[1]) << v.name;
   }
 }
@@ -321,7 +328,15 @@ TEST(PoissonMultigrid, OverRelaxedSweepsConvergeFaster) {
               "benchmark cycle %.3e, V(1,2) %.3e\n", plain, over, far, bench, v12);
   EXPECT_LT(over, 0.8 * plain);
   EXPECT_GT(far, over);
-  EXPECT_GT(over, 0.0);
   EXPECT_LT(bench, 1e-3);
-  EXPECT_GT(v12, 0.0);
+  // Every cycle here is a working multigrid cycle: the residual reduction per
+  // cycle, (residual after 3)^(1/3), is at most 0.1 (the grid-independent
+  // rate of a red-black Gauss-Seidel V-cycle with semi-coarsening on this
+  // grid, SemiCoarseningRateIndependentOfStretching), and three cycles stay
+  // far above round-off (1e-15), so the comparisons above are between rates,
+  // not between converged solutions.
+  for (const double r : {plain, over, bench, v12}) {
+    EXPECT_LT(std::cbrt(r), 0.1);
+    EXPECT_GT(r, 1e-10);
+  }
 }

@@ -12,8 +12,8 @@
 #include "app/case_config.hpp"
 #include "app/solver_run.hpp"
 #include "geometry/primitives.hpp"
+#include "hypre_poisson.hpp"
 #include "io/checkpoint.hpp"
-#include "parallel/hypre_poisson.hpp"
 #include "parallel/mpi_comm.hpp"
 #include "sources/sampler.hpp"
 

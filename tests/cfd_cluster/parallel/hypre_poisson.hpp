@@ -1,8 +1,9 @@
 #pragma once
 // hypre PFMG (Struct interface) on the same discrete Poisson operator as the
-// geometric multigrid: the cross-check of numerics/poisson_mg in the tests.
-// hypre wants a positive definite matrix, so it solves (-A) p = -rhs; solid
-// cells are identity rows.
+// geometric multigrid: the cross-check of numerics/poisson_mg in the MPI
+// tests (CfdMpi.MultigridAgreesWithHyprePfmg). Test support only: the
+// product links no hypre. hypre wants a positive definite matrix, so it
+// solves (-A) p = -rhs; solid cells are identity rows.
 
 #include <mpi.h>
 

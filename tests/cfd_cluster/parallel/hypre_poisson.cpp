@@ -1,4 +1,4 @@
-#include "parallel/hypre_poisson.hpp"
+#include "hypre_poisson.hpp"
 
 #include <HYPRE_struct_ls.h>
 
