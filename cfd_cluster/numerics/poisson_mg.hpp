@@ -150,8 +150,8 @@ class MultigridPoisson {
     double omega = 1.0;  // relaxation factor of this level's smoother
   };
 
-  // Flexible-CG vectors (level-0 layout): solution, residual,
-  // preconditioned residual, search direction, A d.
+  // CG vectors in one level's layout: solution, residual, preconditioned
+  // residual, search direction, the operator applied to d.
   struct Krylov { Field3 x, r, z, d, q; };
 
   void build_coefficients(Level& L);
@@ -230,8 +230,8 @@ class MultigridPoisson {
   std::array<std::array<bool, 2>, 3> m_physical{};
   std::vector<Level> m_levels;
   bool m_singular = false;
-  Krylov m_krylov;
-  Krylov m_coarse_cg;  // the coarsest level's CG vectors (its own layout)
+  Krylov m_krylov;     // the outer flexible CG's (level 0)
+  Krylov m_coarse_cg;  // the coarsest level's Jacobi-CG's
   struct CoarseDirect;  // the factored coarsest operator (poisson_mg.cpp)
   std::unique_ptr<CoarseDirect> m_direct;
   std::vector<double> m_prolong_row;  // one coarse row with its ghosts (prolongation)
