@@ -5,9 +5,13 @@
 #   sources/   actuator-disk sources, cell search, deposition, sampling
 #   parallel/  MPI decomposition and halo exchange, hypre cross-check
 #   io/        checkpoint, VTK, slices, HDF5 airwake database
-#   app/       scenario parsing, the solver's time loop, the executable
-#   bridge/    the coupled loop: the exchange (plain), the solver ranks' side
-#              and the bridge's (MPI), the bridge's DDS node, the coupling bench
+#   app/       scenario parsing, the executable's main()
+#   run/       the solver run: set-up, advance, CFL policy, diagnostics, report
+#   exchange/  one coupling exchange and its reply, plain (no MPI, no DDS)
+#   mpmd/      the MPMD job and the MPI links between bridge and manager
+#   coupled/   the solver ranks' coupled loop and their search thread
+#   bridge/    the bridge: the cluster's DDS node (pilcfd-cfd-bridge)
+#   coupling_bench/  a flight-model stand-in and the coupling study
 
 add_library(pilcfd_cfd_core STATIC
   grid/axis.cpp grid/block.cpp
@@ -33,31 +37,47 @@ add_library(pilcfd_cfd_io STATIC io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/a
 add_library(pilcfd::cfd_io ALIAS pilcfd_cfd_io)
 target_link_libraries(pilcfd_cfd_io PUBLIC pilcfd_cfd_parallel PRIVATE HDF5::HDF5 pilcfd_warnings)
 
-add_library(pilcfd_cfd_app STATIC app/case_config.cpp app/solver_run.cpp)
+add_library(pilcfd_cfd_app STATIC app/case_config.cpp)
 add_library(pilcfd::cfd_app ALIAS pilcfd_cfd_app)
 target_link_libraries(pilcfd_cfd_app PUBLIC pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
 
-# The exchange without DDS or MPI, and the solver ranks' side of the loop.
-add_library(pilcfd_cfd_coupling STATIC bridge/exchange.cpp bridge/search_thread.cpp bridge/links.cpp
-  bridge/mpmd.cpp bridge/coupled_solver.cpp)
-add_library(pilcfd::cfd_coupling ALIAS pilcfd_cfd_coupling)
-target_link_libraries(pilcfd_cfd_coupling PUBLIC pilcfd_cfd_app Threads::Threads PRIVATE pilcfd_warnings)
+# The solver run (standalone and coupled): set-up, advance, the CFL policy,
+# diagnostics, statistics and the report.
+add_library(pilcfd_cfd_run STATIC run/solver_run.cpp run/set_up.cpp run/cfl_policy.cpp run/diagnostics.cpp run/run_statistics.cpp)
+add_library(pilcfd::cfd_run ALIAS pilcfd_cfd_run)
+target_link_libraries(pilcfd_cfd_run PUBLIC pilcfd_cfd_app pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
+
+# The exchange: plain (common and the sources' plain types; no MPI, no DDS).
+add_library(pilcfd_cfd_exchange STATIC exchange/exchange.cpp)
+add_library(pilcfd::cfd_exchange ALIAS pilcfd_cfd_exchange)
+target_link_libraries(pilcfd_cfd_exchange PUBLIC pilcfd_cfd_core PRIVATE pilcfd_warnings)
+
+# The MPMD job and the bridge-manager links (MPI).
+add_library(pilcfd_cfd_mpmd STATIC mpmd/mpmd.cpp mpmd/links.cpp)
+add_library(pilcfd::cfd_mpmd ALIAS pilcfd_cfd_mpmd)
+target_link_libraries(pilcfd_cfd_mpmd PUBLIC pilcfd_cfd_exchange MPI::MPI_CXX PRIVATE pilcfd_warnings)
+
+# The solver ranks' side of the coupled loop.
+add_library(pilcfd_cfd_coupled STATIC coupled/coupled_solver.cpp coupled/search_thread.cpp)
+add_library(pilcfd::cfd_coupled ALIAS pilcfd_cfd_coupled)
+target_link_libraries(pilcfd_cfd_coupled PUBLIC pilcfd_cfd_run pilcfd_cfd_mpmd Threads::Threads PRIVATE pilcfd_warnings)
 
 add_executable(pilcfd-cfd-solver app/main.cpp)
-target_link_libraries(pilcfd-cfd-solver PRIVATE pilcfd_cfd_coupling CLI11::CLI11 pilcfd_warnings)
+target_link_libraries(pilcfd-cfd-solver PRIVATE pilcfd_cfd_coupled CLI11::CLI11 pilcfd_warnings)
 
 # The bridge (the cluster's DDS participant) and the coupling bench (a DDS
 # stand-in for the flight model; the coupling study).
 if(PILCFD_ENABLE_NET)
   add_library(pilcfd_cfd_bridge STATIC bridge/bridge_node.cpp)
-  target_link_libraries(pilcfd_cfd_bridge PUBLIC pilcfd_cfd_coupling pilcfd::net PRIVATE pilcfd_warnings)
+  target_link_libraries(pilcfd_cfd_bridge PUBLIC pilcfd_cfd_app pilcfd_cfd_mpmd pilcfd::net PRIVATE pilcfd_warnings)
   add_executable(pilcfd-cfd-bridge bridge/main.cpp)
   target_link_libraries(pilcfd-cfd-bridge PRIVATE pilcfd_cfd_bridge CLI11::CLI11 pilcfd_warnings)
 
-  add_library(pilcfd_cfd_bench STATIC bridge/standin.cpp bridge/job.cpp bridge/bench.cpp)
-  target_link_libraries(pilcfd_cfd_bench PUBLIC pilcfd_cfd_app pilcfd_cfd_coupling pilcfd::net PRIVATE pilcfd_warnings)
-  add_executable(pilcfd-coupling-bench bridge/coupling_bench.cpp)
-  target_link_libraries(pilcfd-coupling-bench PRIVATE pilcfd_cfd_bench CLI11::CLI11 pilcfd_warnings)
+  add_library(pilcfd_cfd_coupling_bench STATIC coupling_bench/standin.cpp coupling_bench/job.cpp coupling_bench/bench.cpp)
+  target_link_libraries(pilcfd_cfd_coupling_bench PUBLIC pilcfd_cfd_app pilcfd_cfd_exchange pilcfd::net
+    PRIVATE pilcfd_warnings)
+  add_executable(pilcfd-coupling-bench coupling_bench/coupling_bench.cpp)
+  target_link_libraries(pilcfd-coupling-bench PRIVATE pilcfd_cfd_coupling_bench CLI11::CLI11 pilcfd_warnings)
   target_compile_definitions(pilcfd-coupling-bench PRIVATE PILCFD_MPIEXEC="${MPIEXEC_EXECUTABLE}"
     PILCFD_SOLVER_EXE="$<TARGET_FILE:pilcfd-cfd-solver>" PILCFD_BRIDGE_EXE="$<TARGET_FILE:pilcfd-cfd-bridge>")
 endif()

@@ -10,11 +10,11 @@
 #include <iostream>
 
 #include "app/case_config.hpp"
-#include "app/solver_run.hpp"
-#include "bridge/coupled_solver.hpp"
-#include "bridge/mpmd.hpp"
-#include "app/process.hpp"
+#include "coupled/coupled_solver.hpp"
+#include "exchange/freed_memory.hpp"
+#include "mpmd/mpmd.hpp"
 #include "pilcfd/common/config.hpp"
+#include "run/solver_run.hpp"
 
 namespace {
 

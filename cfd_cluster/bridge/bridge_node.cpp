@@ -4,14 +4,14 @@
 #include <csignal>
 #include <cstdio>
 #include <deque>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "app/process.hpp"
-#include "app/statistics.hpp"
-#include "bridge/links.hpp"
+#include "mpmd/links.hpp"
+#include "pilcfd/common/files.hpp"
+#include "pilcfd/common/percentile.hpp"
+#include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "pilcfd/net/telemetry.hpp"
 
@@ -19,10 +19,6 @@ namespace pilcfd::cfd {
 namespace {
 
 using namespace std::chrono_literals;
-
-volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int s) { g_signal = s; }
-
 
 Exchange from_sample(const msg::RotorSources& s) {
   Exchange x;
@@ -62,22 +58,17 @@ struct InFlight {
 class Bridge {
  public:
   Bridge(const CaseConfig& cfg, std::filesystem::path out, MpmdWorld& world)
-      : m_cfg(cfg), m_out(std::move(out)), m_participant("pilcfd-cfd-bridge"), m_sources_topic(m_participant),
-        m_samples_topic(m_participant), m_command_topic(m_participant), m_sources(m_participant, m_sources_topic),
-        m_samples(m_participant, m_samples_topic, m_clock), m_commands(m_participant, m_command_topic),
-        m_telemetry(m_participant, m_clock), m_waitset(m_participant), m_link(world.inter) {
+      : m_cfg(cfg), m_out(std::move(out)), m_participant("pilcfd-cfd-bridge"), m_sources(m_participant),
+        m_samples(m_participant, m_clock), m_commands(m_participant), m_telemetry(m_participant, m_clock), m_waitset(m_participant), m_link(world.inter) {
     m_waitset.attach(m_sources, 1);
     m_waitset.attach(m_commands, 2);
   }
 
   int run() {
-    std::signal(SIGTERM, on_signal);
-    std::signal(SIGINT, on_signal);
-    // When a process of the job ends abnormally (a killed solver rank),
-    // mpirun ends the others with SIGCONT, SIGTERM one second later and
-    // SIGKILL at once after it: the SIGCONT is the bridge's only warning
-    // with time left to answer and report.
-    std::signal(SIGCONT, on_signal);
+    // SIGCONT: mpirun's first signal when a process of the job ended
+    // abnormally (bridge_node.hpp), the only one with time left to answer
+    // and report.
+    process::install_stop_signals({SIGTERM, SIGINT, SIGCONT});
     std::cerr << "pilcfd-cfd-bridge: " << m_cfg.file.string() << ": coupling " << m_cfg.coupling.mode << ", CFD step "
               << m_cfg.dt_s << " s, DDS " << m_participant.config_origin() << " domain " << m_participant.domain_id() << "\n";
     m_telemetry.set_status("bridge up, waiting for RotorSources");
@@ -88,16 +79,23 @@ class Bridge {
     std::string stop_reason;
     bool solver_lost = false;
     while (stop_reason.empty()) {
+      // 1. wait
       m_waitset.wait(wait_time());
+      // 2. commands
       take_commands(stop_reason);
+      // 3. sources
       take_sources();
+      // 4. forward
       forward();
+      // 5. replies
       while (auto r = m_link.poll()) publish_reply(*r);
+      // 6. stop
       const auto now = std::chrono::steady_clock::now();
-      if (g_signal == SIGCONT)
+      const int signal = process::stop_signal();
+      if (signal == SIGCONT)
         stop_reason = "the MPMD job is ending (mpirun's SIGCONT: a process of the job ended, e.g. a solver rank died)";
-      else if (g_signal != 0)
-        stop_reason = std::string("stopped by signal ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+      else if (signal != 0)
+        stop_reason = std::string("stopped by signal ") + (signal == SIGINT ? "SIGINT" : "SIGTERM");
       // The first reply may also carry the solver's first-step set-up (the
       // coarse factorisation, first touches of every array): a start-up grace.
       const auto limit = m_published == 0 ? std::max(timeout, startup_timeout) : timeout;
@@ -108,6 +106,7 @@ class Bridge {
       }
       if (m_first_seen && m_flight.empty() && m_waiting.empty() && now - m_last_sources > timeout)
         stop_reason = "no RotorSources for cfd_timeout_s = " + std::to_string(m_cfg.coupling.timeout_s) + " s";
+      // 7. telemetry
       m_telemetry.tick(net::Nanoseconds{m_cfd_time_ns});
     }
     std::cerr << "pilcfd-cfd-bridge: " << stop_reason << "\n" << std::flush;
@@ -116,17 +115,16 @@ class Bridge {
   }
 
  private:
-  // How long to sleep on the waitset (it wakes at once for DDS data): idle,
+  // Step 1's sleep on the waitset (it wakes at once for DDS data): idle,
   // 20 ms; with the solver, until about when its reply is due (the recent
   // exchanges' median wall time, less a margin), then 0.5 ms polls of the
-  // MPI requests. A poll costs tens of microseconds of CPU on this VM, so
-  // polling every 0.5 ms through a 20 ms step would cost several per cent
-  // of a core.
+  // MPI requests. Each poll costs CPU, so the bridge does not poll through
+  // the whole step (docs/cfd_bridge.md, "CPU seconds over a coupled run").
   net::Nanoseconds wait_time() const {
     if (m_flight.empty()) return 20ms;
     const auto since = std::chrono::steady_clock::now() - m_flight.front().sent_at;
     const std::size_t n = std::min<std::size_t>(m_recent_wall_s.size(), 9);
-    const double due_s = n ? 0.8 * percentile(std::vector<double>(m_recent_wall_s.end() - static_cast<std::ptrdiff_t>(n), m_recent_wall_s.end()), 0.5) : 0.0;
+    const double due_s = n ? 0.8 * stats::percentile(std::vector<double>(m_recent_wall_s.end() - static_cast<std::ptrdiff_t>(n), m_recent_wall_s.end()), 0.5) : 0.0;
     const auto left = std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(due_s) - since);
     return std::max<net::Nanoseconds>(500us, std::min<net::Nanoseconds>(left, 20ms));
   }
@@ -277,7 +275,7 @@ class Bridge {
   int finish(const std::string& reason, bool solver_lost) {
     // Whatever is still waiting gets no answer from the CFD.
     m_waiting.clear();
-    const bool signalled = g_signal != 0;
+    const bool signalled = process::stop_requested();
     if (signalled || solver_lost) {
       // mpirun sends SIGTERM when a rank has died and SIGKILL soon after:
       // answer and report first, then try for the solver's report.
@@ -330,13 +328,13 @@ class Bridge {
     j["unanswered_exchanges"] = m_received - std::min(m_received, m_published);
     j["flow_status_counts"] = {{"ok", m_status_count[0]}, {"degraded", m_status_count[1]}, {"failed", m_status_count[2]}};
     j["cfd_real_time_factor"] = m_wall_s > 0.0 ? m_advanced_s / m_wall_s : 0.0;
-    j["solver_step_wall_s"] = {{"p50", percentile(m_step_wall, 0.5)}, {"p95", percentile(m_step_wall, 0.95)},
-                               {"max", percentile(m_step_wall, 1.0)}};
+    j["solver_step_wall_s"] = {{"p50", stats::percentile(m_step_wall, 0.5)}, {"p95", stats::percentile(m_step_wall, 0.95)},
+                               {"max", stats::percentile(m_step_wall, 1.0)}};
     j["mg_cycles_per_step"] = m_steps > 0 ? static_cast<double>(m_cycles) / static_cast<double>(m_steps) : 0.0;
     j["cfd_sim_time_s"] = static_cast<double>(m_cfd_time_ns) * 1e-9;
     j["max_force_outside_domain_N"] = m_force_outside_N;
     nlohmann::json cpu = nlohmann::json::object();
-    cpu["pilcfd-cfd-bridge"] = process_cpu_seconds();
+    cpu["pilcfd-cfd-bridge"] = process::cpu_seconds();
     if (final_report) {
       const auto f = nlohmann::json::parse(*final_report);
       for (const auto& [k, v] : f["process_cpu_s"].items()) cpu[k] = v;
@@ -345,24 +343,16 @@ class Bridge {
     j["process_cpu_s"] = cpu;
     j["faults"] = m_faults;
     std::filesystem::create_directories(m_out);
-    const auto file = m_out / "cfd_bridge.json", tmp = m_out / "cfd_bridge.json.tmp";
-    {
-      std::ofstream o(tmp);
-      o << j.dump(2) << "\n";
-    }
-    std::filesystem::rename(tmp, file);
+    files::write_text_atomically(m_out / "cfd_bridge.json", j.dump(2) + "\n");
   }
 
   const CaseConfig& m_cfg;
   std::filesystem::path m_out;
   net::SteadyClock m_clock;
   net::Participant m_participant;
-  net::Topic<msg::RotorSources> m_sources_topic;
-  net::Topic<msg::FlowSamples> m_samples_topic;
-  net::Topic<msg::SimCommand> m_command_topic;
-  net::Reader<msg::RotorSources> m_sources;
-  net::Writer<msg::FlowSamples> m_samples;
-  net::Reader<msg::SimCommand> m_commands;
+  net::Subscription<msg::RotorSources> m_sources;
+  net::Publication<msg::FlowSamples> m_samples;
+  net::Subscription<msg::SimCommand> m_commands;
   net::TelemetryPublisher m_telemetry;
   net::WaitSet m_waitset;
   BridgeLink m_link;

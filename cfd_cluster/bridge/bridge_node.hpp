@@ -1,34 +1,46 @@
 #pragma once
 // pilcfd-cfd-bridge: the cluster's only DDS participant (docs/cfd_bridge.md,
-// "Bridge"). Each RotorSources sample is checked (check_exchange: counts,
-// finite values, advance_ns a whole number of CFD steps, sources inside the
-// search cylinder); a refused one is answered FLOW_FAILED with the reason
-// in Telemetry; an accepted one goes through the intercommunicator to the
-// solver's manager, and its reply is published as FlowSamples answering the
-// RotorSources sequence number. At most two exchanges are with the solver
-// at once (the one stepping and the one being searched); if more wait (the
-// solver is behind in realtime pacing) they are merged into the newest: its
-// advance covers them all, the older ones are answered FLOW_DEGRADED with
-// the last velocities.
+// "Bridge"), between the flight model (RotorSources in, FlowSamples out)
+// and the solver's manager (the MPMD job's intercommunicator, mpmd/links.hpp).
 //
-// Waiting never spins: the loop sleeps on a DDS WaitSet with a timeout (1 ms
-// while the solver holds an exchange, so its reply is polled, 20 ms when
-// idle) and polls the non-blocking MPI requests after each wake-up.
+// One pass of its loop, always in this order:
+//   1 wait       sleep on a DDS WaitSet: it wakes at once for RotorSources
+//                or SimCommand, else after 20 ms when idle, or, with the
+//                solver holding an exchange, about when its reply is due
+//                (then 0.5 ms polls of the non-blocking MPI requests)
+//   2 commands   SimCommand CMD_STOP (target "*" or this process) ends the run
+//   3 sources    each RotorSources sample checked (check_exchange: counts,
+//                finite values, advance_ns a whole number of CFD steps,
+//                sources inside the search cylinder); a refused one is
+//                answered FLOW_FAILED with the reason in Telemetry, an
+//                accepted one waits for the solver
+//   4 forward    waiting exchanges to the solver's manager, at most two with
+//                it at once (the one stepping and the one being searched);
+//                if more wait (the solver is behind in realtime pacing) they
+//                are merged into the newest: its advance covers them all (up
+//                to 4 CFD steps), the older ones are answered FLOW_DEGRADED
+//                with the last velocities
+//   5 replies    each reply of the solver published as FlowSamples answering
+//                its RotorSources sequence number
+//   6 stop       the end of the run: a stop signal, no reply within
+//                cfd_timeout_s (the solver is lost), no RotorSources for
+//                cfd_timeout_s after the first one
+//   7 telemetry  the bridge's Telemetry, at its own rate
 //
-// The run ends on SimCommand CMD_STOP (target "*" or this process), on
-// SIGTERM / SIGINT, or when no RotorSources came for cfd_timeout_s after
-// the first one; the bridge then stops the solver ranks, collects their
-// final report and writes cfd_bridge.json (atomically). The CFD is lost
-// when a solver does not reply within cfd_timeout_s, or when mpirun starts
-// ending the job (a rank died: mpirun sends SIGCONT, then SIGTERM a second
-// later and SIGKILL right after; the bridge acts on the SIGCONT): the
-// bridge answers what it holds FLOW_FAILED, says "CFD lost" in Telemetry,
-// writes its report and exits (status 1) without waiting on MPI.
+// At the end the bridge stops the solver ranks, collects their final report
+// and writes cfd_bridge.json (atomically). Stop signals are SIGTERM and
+// SIGINT, and SIGCONT, which means the CFD is lost: when a process of the
+// MPMD job ends abnormally (a solver rank died) mpirun sends the others
+// SIGCONT, then SIGTERM a second later and SIGKILL right after, so the
+// SIGCONT is the bridge's only warning with time left. A lost CFD (SIGCONT,
+// or no reply within cfd_timeout_s): the bridge answers what it holds
+// FLOW_FAILED, says "CFD lost" in Telemetry, writes its report and exits
+// (status 1) without waiting on MPI.
 
 #include <filesystem>
 
 #include "app/case_config.hpp"
-#include "bridge/mpmd.hpp"
+#include "mpmd/mpmd.hpp"
 
 namespace pilcfd::cfd {
 

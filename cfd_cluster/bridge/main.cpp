@@ -7,8 +7,8 @@
 
 #include "app/case_config.hpp"
 #include "bridge/bridge_node.hpp"
-#include "bridge/mpmd.hpp"
-#include "app/process.hpp"
+#include "exchange/freed_memory.hpp"
+#include "mpmd/mpmd.hpp"
 #include "pilcfd/common/config.hpp"
 
 int main(int argc, char** argv) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pilcfd/common/files.hpp"
 #include "sources/sampler.hpp"
 
 namespace pilcfd::cfd {
@@ -71,9 +72,10 @@ AirwakeWriter::AirwakeWriter(const std::filesystem::path& file, const AirwakeSpe
       for (double x : c[0]) m_points.push_back({x, y, z});
   if (m_rank != 0) return;
   std::filesystem::create_directories(file.parent_path());
-  const auto tmp = file.string() + ".tmp";
+  // HDF5 writes the file itself: into the temporary, committed by close().
+  const auto tmp = files::temporary_for(file);
   m_h5->file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (m_h5->file < 0) throw std::runtime_error("cannot create " + tmp);
+  if (m_h5->file < 0) throw std::runtime_error("cannot create " + tmp.string());
   write_1d(m_h5->file, "/x_m", c[0]);
   write_1d(m_h5->file, "/y_m", c[1]);
   write_1d(m_h5->file, "/z_m", c[2]);
@@ -126,7 +128,7 @@ void AirwakeWriter::close() {
   H5Dclose(m_h5->time);
   H5Fclose(m_h5->file);
   m_h5->file = -1;
-  std::filesystem::rename(m_file.string() + ".tmp", m_file);
+  files::commit(files::temporary_for(m_file), m_file);
 }
 
 }  // namespace pilcfd::cfd

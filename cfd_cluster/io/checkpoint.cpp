@@ -1,13 +1,15 @@
 #include "io/checkpoint.hpp"
 
 #include <mpi.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
+
+#include "pilcfd/common/files.hpp"
 
 namespace pilcfd::cfd {
 namespace {
@@ -23,26 +25,10 @@ struct Header {
   unsigned velocity_bytes;    // 4: float velocity, 8: double (the pressure is double)
 };
 
-// One array of a rank file: its storage and its byte count.
-struct Span { const void* data; std::size_t bytes; };
-
 void barrier() {
   int init = 0;
   MPI_Initialized(&init);
   if (init) MPI_Barrier(MPI_COMM_WORLD);
-}
-
-void write_atomic(const std::filesystem::path& path, const void* head, std::size_t head_bytes,
-                  const std::vector<Span>& arrays) {
-  const auto tmp = path.string() + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write checkpoint " + tmp);
-  bool ok = std::fwrite(head, 1, head_bytes, f) == head_bytes;
-  for (const Span& a : arrays) ok = ok && std::fwrite(a.data, 1, a.bytes, f) == a.bytes;
-  ok = ok && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok) throw std::runtime_error("writing checkpoint " + tmp + " failed");
-  std::filesystem::rename(tmp, path);
 }
 
 std::string rank_file(int rank, long long step) {
@@ -69,10 +55,13 @@ void write_checkpoint(const std::filesystem::path& dir, const FlowSolver& s) {
   h.time_s = s.time_s();
   h.values = s.velocity(0).size();
   h.velocity_bytes = sizeof(FlowSolver::Real);
-  std::vector<Span> arrays;
-  for (int c = 0; c < 3; ++c) arrays.push_back({s.velocity(c).data(), s.velocity(c).size() * sizeof(FlowSolver::Real)});
-  arrays.push_back({s.pressure().data(), s.pressure().size() * sizeof(double)});
-  write_atomic(dir / rank_file(h.rank, h.step), &h, sizeof(h), arrays);
+  // The rank file: the header, then u, v, w and p as stored.
+  const files::Bytes pieces[] = {{&h, sizeof(h)},
+                                 {s.velocity(0).data(), s.velocity(0).size() * sizeof(FlowSolver::Real)},
+                                 {s.velocity(1).data(), s.velocity(1).size() * sizeof(FlowSolver::Real)},
+                                 {s.velocity(2).data(), s.velocity(2).size() * sizeof(FlowSolver::Real)},
+                                 {s.pressure().data(), s.pressure().size() * sizeof(double)}};
+  files::write_bytes_atomically(dir / rank_file(h.rank, h.step), pieces, std::size(pieces));
   barrier();
   if (h.rank == 0) {
     // Previous set, to delete once the new manifest is in place.
@@ -85,16 +74,11 @@ void write_checkpoint(const std::filesystem::path& dir, const FlowSolver& s) {
         else { std::string v; m >> v; }
       }
     }
-    const auto tmp = dir / "manifest.tmp";
-    {
-      std::ofstream m(tmp);
+    files::write_atomically(dir / "manifest", [&](std::ostream& m) {
       m << "format pilcfd-cfd-checkpoint\nversion " << kCheckpointVersion << "\nranks " << h.ranks << "\nstep "
         << h.step << "\ntime_s " << std::hexfloat << h.time_s << std::defaultfloat << "\ncells " << h.global_n[0] << "x"
         << h.global_n[1] << "x" << h.global_n[2] << "\n";
-      m.flush();
-      if (!m) throw std::runtime_error("cannot write " + tmp.string());
-    }
-    std::filesystem::rename(tmp, dir / "manifest");
+    });
     if (old_step >= 0 && old_step != h.step)
       for (int r = 0; r < h.ranks; ++r) std::filesystem::remove(dir / rank_file(r, old_step));
   }

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
+#include <ostream>
+
+#include "pilcfd/common/files.hpp"
 
 namespace pilcfd::cfd {
 
@@ -44,9 +46,7 @@ void write_slice(const std::filesystem::path& file, const FlowSolver& s, const S
   s.comm().sum_in_place(buf);
   if (s.comm().rank() != 0) return;
   std::filesystem::create_directories(file.parent_path());
-  const auto tmp = file.string() + ".tmp";
-  {
-    std::ofstream o(tmp);
+  files::write_atomically(file, [&](std::ostream& o) {
     const char* names = "xyz";
     o << "# pilcfd-slice v1 normal=" << names[d] << " at_m=" << sl.at_m << " layer=" << layer << " time_s=" << s.time_s()
       << " step=" << s.step_count() << "\n# blocks: speed_mps u_mps v_mps w_mps, each n2 rows of n1 values; NaN = solid\n";
@@ -62,8 +62,7 @@ void write_slice(const std::filesystem::path& file, const FlowSolver& s, const S
       for (int r = 0; r < n2; ++r)
         for (int c = 0; c < n1; ++c)
           o << buf[static_cast<std::size_t>(blk * n1 * n2 + r * n1 + c)] << (c + 1 < n1 ? " " : "\n");
-  }
-  std::filesystem::rename(tmp, file);
+  });
 }
 
 }  // namespace pilcfd::cfd

@@ -1,4 +1,4 @@
-#include "bridge/search_thread.hpp"
+#include "coupled/search_thread.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "bridge/job.hpp"
+#include "coupling_bench/job.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

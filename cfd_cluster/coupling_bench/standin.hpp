@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "app/case_config.hpp"
-#include "bridge/exchange.hpp"
+#include "exchange/exchange.hpp"
 
 namespace pilcfd::cfd {
 

@@ -1,4 +1,4 @@
-#include "bridge/exchange.hpp"
+#include "exchange/exchange.hpp"
 
 #include <bit>
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "pilcfd/common/files.hpp"
 #include "sources/text_fields.hpp"
 
 namespace pilcfd::cfd {
@@ -151,17 +152,6 @@ void unpack_reply_header(const std::int64_t* w, Reply& r) {
 
 namespace {
 
-void write_atomically(const std::filesystem::path& file, const std::string& text) {
-  const auto tmp = std::filesystem::path(file.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
-}
-
 // Appends the numbers to `s`, blank-separated, 17 significant digits.
 void numbers(std::string& s, std::initializer_list<double> v) {
   char buf[32];
@@ -259,7 +249,7 @@ void write_exchange_file(const std::filesystem::path& file, const Exchange& x) {
   for (const SourcePoint& p : x.sources) numbers(s, {p.x_m[0], p.x_m[1], p.x_m[2], p.f_N[0], p.f_N[1], p.f_N[2]});
   keyed(s, "queries", {static_cast<double>(x.queries.size())});
   for (const auto& q : x.queries) numbers(s, {q[0], q[1], q[2]});
-  write_atomically(file, s);
+  files::write_text_atomically(file, s);
 }
 
 Exchange read_exchange_file(const std::filesystem::path& file) {
@@ -299,7 +289,7 @@ void write_reply_file(const std::filesystem::path& file, const Reply& r) {
   s += "reason " + r.reason + "\n";
   keyed(s, "velocities", {static_cast<double>(r.velocity_mps.size())});
   for (const auto& v : r.velocity_mps) numbers(s, {v[0], v[1], v[2]});
-  write_atomically(file, s);
+  files::write_text_atomically(file, s);
 }
 
 Reply read_reply_file(const std::filesystem::path& file) {

@@ -1,4 +1,4 @@
-#include "bridge/bench.hpp"
+#include "coupling_bench/bench.hpp"
 
 #include <signal.h>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <thread>
 
 #include "app/case_config.hpp"
-#include "app/process.hpp"
-#include "app/statistics.hpp"
-#include "bridge/job.hpp"
-#include "bridge/standin.hpp"
+#include "coupling_bench/job.hpp"
+#include "coupling_bench/standin.hpp"
+#include "pilcfd/common/percentile.hpp"
+#include "pilcfd/common/process.hpp"
 #include "pilcfd/common/units.hpp"
 
 namespace pilcfd::cfd {
@@ -60,7 +60,7 @@ nlohmann::json run_bench(const BenchPrograms& programs, const BenchRun& run) {
   std::filesystem::create_directories(cfd);
   std::filesystem::create_directories(xdir);
   const StandinRotor rotor = make_standin_rotor(cfg, units::lbf_to_N(run.thrust_lbf));
-  const double cpu0 = process_cpu_seconds();
+  const double cpu0 = process::cpu_seconds();
 
   // The transport first (the DDS participant), then the job.
   std::unique_ptr<StandinTransport> t = run.files ? make_file_standin(xdir) : make_dds_standin();
@@ -121,7 +121,7 @@ nlohmann::json run_bench(const BenchPrograms& programs, const BenchRun& run) {
       }
     };
   const std::vector<StandinStep> steps = run_standin(*t, cfg, rotor, opt);
-  const double standin_cpu = process_cpu_seconds() - cpu0;
+  const double standin_cpu = process::cpu_seconds() - cpu0;
 
   // The bridge's last Telemetry comes as it ends: listen until the job is over.
   std::optional<int> status;
@@ -183,7 +183,7 @@ nlohmann::json run_bench(const BenchPrograms& programs, const BenchRun& run) {
   j["sim_time_s"] = cfg.coupling.exchange_s * static_cast<double>(steps.size());
   j["wall_s_per_exchange"] = period_mean;
   j["wall_s_per_step"] = cfg.coupling.steps_per_exchange > 0 ? period_mean / static_cast<double>(cfg.coupling.steps_per_exchange) : 0.0;
-  j["wall_s_per_exchange_p50"] = percentile(period, 0.5);
+  j["wall_s_per_exchange_p50"] = stats::percentile(period, 0.5);
   // The coupling's part of an exchange: its wall time less the CFD's steps
   // (the same exchanges; each step timed from the barrier that starts it).
   j["solver_step_wall_s_per_exchange"] = step_mean;

@@ -1,21 +1,30 @@
 #pragma once
-// A solver run in three parts: set-up (the constructor builds the
-// decomposition, grid block, mask, flow solver and prescribed sources from a
-// CaseConfig), advance (one exchange: the CFD moves on by a whole number of
-// time steps with the sources it is given, held through the exchange), and
-// reporting (the figures of the run as JSON). The standalone run() is
-// advance() with the prescribed sources, one step at a time, then report().
-// The coupled run calls advance() once per RotorSources with that exchange's
-// sources and samples the velocity at its query points after it.
+// A solver run: the executive of the CFD's time loop. Its constructor sets
+// the run up from the case (run/set_up.hpp: decomposition, grid block,
+// geometry mask, flow solver, prescribed sources, initial flow); advance()
+// moves the CFD on by one exchange (a whole number of time steps with the
+// sources it is given, held through the exchange); report() gives the
+// figures of the run as JSON. The pieces it steps and feeds:
+//   run/cfl_policy.hpp      how a step is cut into substeps by its CFL
+//   run/diagnostics.hpp     the probes (disk history, wake, probe lines,
+//                           CFL seen, divergence)
+//   run/run_statistics.hpp  the steps' cost (wall time, phases, load balance)
+// The standalone run() is advance() with the prescribed sources, one step
+// at a time, then report(). The coupled run (coupled/coupled_solver.hpp)
+// calls advance() once per RotorSources with that exchange's sources and
+// samples the velocity at its query points after it.
 //
 // Each time step calls its phases in this fixed order:
 //   1. sources     the exchange's sources onto the faces (first step of the
 //                  exchange only: they are held through it)
-//   2. convection  CFL check (refuse, or substep when asked), then the
-//      + projection RK stages, each convection followed by its projection
-//   3. sampling    the run's own diagnostics (disk plane, wake probes,
+//   2. convection  the step's CFL (the CFL policy refuses the step or cuts
+//                  it into substeps), then for every RK stage of every
+//                  substep its convection,
+//   3. projection  followed by its projection (inside FlowSolver::step);
+//                  a pressure solve above its tolerance is reported
+//   4. sampling    the run's own diagnostics (disk plane, wake probes,
 //                  probe lines)
-//   4. output      slices, VTK, airwake frames, checkpoint
+//   5. output      slices, VTK, airwake frames, checkpoint
 // Sources come first because the step integrates their force; sampling
 // follows the step so the flight model gets the velocity at t_k+1; output
 // last so files show the sampled state.
@@ -33,6 +42,10 @@
 #include "io/airwake_hdf5.hpp"
 #include "numerics/flow_solver.hpp"
 #include "parallel/mpi_comm.hpp"
+#include "run/cfl_policy.hpp"
+#include "run/diagnostics.hpp"
+#include "run/run_statistics.hpp"
+#include "run/wall_phase_timer.hpp"
 #include "sources/deposit.hpp"
 #include "sources/locator.hpp"
 #include "sources/source_point.hpp"
@@ -99,43 +112,28 @@ class SolverRun {
   const std::vector<SourcePoint>& prescribed_sources() const { return m_sources; }
 
  private:
-  class Timer;
-  // One time step of dt with the forces already deposited.
+  // Phases 2-3 of one time step of dt, the forces already deposited.
   void time_step();
   // Reports a pressure solve that ended above its tolerance; throws past
   // poisson_failure_limit.
   void poisson_failed(const StepReport& r);
-  void diagnostics();
+  // Phase 5.
   void output(bool last);
+
   CaseConfig m_cfg;
   RunOptions m_opt;
   std::filesystem::path m_out;
   std::unique_ptr<MpiComm> m_comm;
-  std::unique_ptr<Timer> m_timer;
+  std::unique_ptr<WallPhaseTimer> m_timer;
   std::unique_ptr<FlowSolver> m_solver;
   std::unique_ptr<CellLocator> m_locator;
   std::unique_ptr<ForceDeposition> m_deposition;
   std::unique_ptr<AirwakeWriter> m_airwake;
   std::vector<SourcePoint> m_sources;
   DepositPlan m_plan;  // the exchange's deposition (storage kept between exchanges)
-  std::vector<std::array<double, 3>> m_disk_points;
-  std::vector<std::array<double, 3>> m_probe_points;
-  std::vector<double> m_probe_depths_over_r;
-  std::vector<std::array<double, 3>> m_line_points;
-
-  // Statistics of the steps run so far (report()).
-  long long m_steps_run = 0;
-  std::vector<double> m_wall;  // slowest rank's wall time per timed step
-  double m_timed_wall = 0.0;   // this rank's, summed over the timed steps
-  std::vector<double> m_disk_v;
-  std::vector<std::vector<double>> m_probe_v;
-  double m_cfl_seen = 0.0;
-  std::array<double, 3> m_cfl_seen_at{};  // where, and when (step start)
-  double m_cfl_seen_t = 0.0;
-  long long m_cycles = 0, m_substeps_total = 0;
-  double m_worst_residual = 0.0;
-  std::vector<std::array<double, 3>> m_line_sum;
-  long long m_line_count = 0;
+  CflPolicy m_cfl;
+  RunDiagnostics m_diagnostics;
+  RunStatistics m_statistics;
   bool m_finished = false;
 };
 

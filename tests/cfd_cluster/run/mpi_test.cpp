@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "app/case_config.hpp"
-#include "app/solver_run.hpp"
+#include "run/solver_run.hpp"
 #include "geometry/primitives.hpp"
 #include "io/checkpoint.hpp"
 #include "parallel/hypre_poisson.hpp"

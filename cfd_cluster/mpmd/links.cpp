@@ -1,7 +1,9 @@
-#include "bridge/links.hpp"
+#include "mpmd/links.hpp"
 
 #include <deque>
 #include <stdexcept>
+
+#include "pilcfd/common/files.hpp"
 
 namespace pilcfd::cfd {
 namespace {
@@ -138,14 +140,7 @@ class FileLink final : public ManagerLink {
   bool sent() override { return true; }
   bool poll_in_step() const override { return false; }
   void send_final(const std::string& json) override {
-    const auto tmp = m_dir / "final.json.tmp";
-    {
-      std::FILE* f = std::fopen(tmp.c_str(), "w");
-      if (!f) throw std::runtime_error("cannot write " + tmp.string());
-      std::fputs(json.c_str(), f);
-      std::fclose(f);
-    }
-    std::filesystem::rename(tmp, m_dir / "final.json");
+    files::write_text_atomically(m_dir / "final.json", json);
   }
 
  private:

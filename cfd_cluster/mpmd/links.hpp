@@ -5,7 +5,7 @@
 // MPI_Recv uses 3 s of CPU), so a waiting process costs next to nothing.
 //
 // Over the intercommunicator (the MPMD job) each message is a fixed header
-// of 64-bit words followed by its payload (exchange.hpp): tags 1-3 carry an
+// of 64-bit words followed by its payload (exchange/exchange.hpp): tags 1-3 carry an
 // exchange (header, sources, queries), 4-6 a reply (header, velocities,
 // reason), 7-8 the solver's final report (length, JSON text). Over files
 // (the coupling study's baseline) each exchange and reply is a text file in
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "bridge/exchange.hpp"
+#include "exchange/exchange.hpp"
 
 namespace pilcfd::cfd {
 

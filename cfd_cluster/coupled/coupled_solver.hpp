@@ -28,8 +28,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "app/solver_run.hpp"
-#include "bridge/links.hpp"
+#include "mpmd/links.hpp"
+#include "run/solver_run.hpp"
 #include "sources/sampler.hpp"
 
 namespace pilcfd::cfd {

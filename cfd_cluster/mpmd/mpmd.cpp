@@ -1,4 +1,4 @@
-#include "bridge/mpmd.hpp"
+#include "mpmd/mpmd.hpp"
 
 #include <stdexcept>
 #include <vector>

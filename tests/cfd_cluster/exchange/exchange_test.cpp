@@ -1,16 +1,13 @@
 // The exchange without DDS or MPI: packing into words and back, the study's
 // text files bit for bit, the checks that refuse a RotorSources sample, the
-// search cylinder, the search thread.
+// search cylinder.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <random>
-#include <thread>
 
-#include "bridge/exchange.hpp"
-#include "bridge/search_thread.hpp"
+#include "exchange/exchange.hpp"
 
 using namespace pilcfd::cfd;
 
@@ -184,26 +181,4 @@ TEST(Cylinder, ContainsAndBoundsFollowTheAxis) {
   EXPECT_GT(inside, 100);
   EXPECT_TRUE(c.meets_box({2.5, 0.0, 0.0}, {10.0, 10.0, 10.0}));
   EXPECT_FALSE(c.meets_box({5.0, 0.0, 0.0}, {10.0, 10.0, 10.0}));
-}
-
-TEST(SearchThread, RunsTheJobBesideTheCallerAndReturnsItsErrors) {
-  for (bool threaded : {true, false}) {
-    SearchThread t(threaded);
-    std::atomic<int> ran{0};
-    std::thread::id where;
-    t.submit([&] {
-      where = std::this_thread::get_id();
-      ran = 1;
-    });
-    t.result();
-    EXPECT_EQ(ran.load(), 1);
-    EXPECT_EQ(where != std::this_thread::get_id(), threaded);
-    EXPECT_FALSE(t.busy());
-    t.submit([] { throw std::runtime_error("search failed"); });
-    EXPECT_THROW(t.result(), std::runtime_error);
-    t.submit([&] { ran = 2; });
-    EXPECT_THROW(t.submit([] {}), std::logic_error);
-    t.result();
-    EXPECT_EQ(ran.load(), 2);
-  }
 }

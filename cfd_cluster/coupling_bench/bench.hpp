@@ -1,6 +1,6 @@
 #pragma once
 // pilcfd-coupling-bench: one coupled run with the stand-in flight model
-// (bridge/standin.hpp) against the real MPMD job, or the coupling study, a
+// (coupling_bench/standin.hpp) against the real MPMD job, or the coupling study, a
 // set of such runs that add one interface improvement at a time
 // (docs/cfd_bridge.md, "Coupling study").
 

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "bridge/bench.hpp"
-#include "app/process.hpp"
+#include "coupling_bench/bench.hpp"
+#include "exchange/freed_memory.hpp"
 #include "pilcfd/common/config.hpp"
 
 int main(int argc, char** argv) {

@@ -1,4 +1,4 @@
-#include "bridge/standin.hpp"
+#include "coupling_bench/standin.hpp"
 
 #include <cmath>
 #include <map>
@@ -19,10 +19,8 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 class DdsStandin final : public StandinTransport {
  public:
   DdsStandin()
-      : m_participant("pilcfd-coupling-bench"), m_sources_topic(m_participant), m_samples_topic(m_participant),
-        m_command_topic(m_participant), m_telemetry_topic(m_participant), m_sources(m_participant, m_sources_topic, m_clock),
-        m_samples(m_participant, m_samples_topic), m_commands(m_participant, m_command_topic, m_clock),
-        m_telemetry(m_participant, m_telemetry_topic) {}
+      : m_participant("pilcfd-coupling-bench"), m_sources(m_participant, m_clock), m_samples(m_participant),
+        m_commands(m_participant, m_clock), m_telemetry(m_participant) {}
 
   bool connect(std::chrono::milliseconds timeout) override {
     return m_sources.wait_for_readers(1, timeout) && m_samples.wait_for_writers(1, timeout);
@@ -102,14 +100,10 @@ class DdsStandin final : public StandinTransport {
  private:
   net::SteadyClock m_clock;
   net::Participant m_participant;
-  net::Topic<msg::RotorSources> m_sources_topic;
-  net::Topic<msg::FlowSamples> m_samples_topic;
-  net::Topic<msg::SimCommand> m_command_topic;
-  net::Topic<msg::Telemetry> m_telemetry_topic;
-  net::Writer<msg::RotorSources> m_sources;
-  net::Reader<msg::FlowSamples> m_samples;
-  net::Writer<msg::SimCommand> m_commands;
-  net::Reader<msg::Telemetry> m_telemetry;
+  net::Publication<msg::RotorSources> m_sources;
+  net::Subscription<msg::FlowSamples> m_samples;
+  net::Publication<msg::SimCommand> m_commands;
+  net::Subscription<msg::Telemetry> m_telemetry;
   std::vector<std::string> m_status;
   std::vector<msg::SourcePoint> m_points;
   std::vector<msg::Vec3f> m_queries;

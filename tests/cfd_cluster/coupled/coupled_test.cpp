@@ -7,7 +7,8 @@
 //    standalone solver's prescribed disk of the same shape (so the sources
 //    arrive whole and the velocities come back in query order), CFD time in
 //    step with sim time, every process exited with status 0, the bridge's
-//    report complete;
+//    report complete, its real-time factor the solver's own and its steps'
+//    wall time within the test's own;
 //  - a solver rank killed with SIGKILL mid-run: no FLOW_OK after it, the
 //    bridge answers FLOW_FAILED and says "CFD lost" in Telemetry, and
 //    mpirun, the bridge and the other rank are gone within a few seconds;
@@ -15,6 +16,8 @@
 //    job sleeps while it waits (CPU seconds far below wall seconds).
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
@@ -52,8 +55,10 @@ class Coupled : public ::testing::Test {
 
 TEST_F(Coupled, EveryExchangeAnsweredWithPhysicalVelocities) {
   int rc = -1;
+  const auto started = std::chrono::steady_clock::now();
   const auto j = run_json(PILCFD_BENCH_EXE, {"--case", kCase, "--ranks", "2", "--exchanges", "50", "--out",
                                              PILCFD_TEST_OUT "/coupled_smoke", "--json"}, 120s, &rc);
+  const double test_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   ASSERT_TRUE(j.is_object());
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(j["job_exit_status"], 0) << "mpirun (bridge and both solver ranks) must exit 0";
@@ -83,7 +88,19 @@ TEST_F(Coupled, EveryExchangeAnsweredWithPhysicalVelocities) {
   EXPECT_EQ(b["exchanges"], 50);
   EXPECT_EQ(b["unanswered_exchanges"], 0);
   EXPECT_TRUE(b["faults"].empty()) << b["faults"].dump();
-  EXPECT_GT(b["cfd_real_time_factor"].get<double>(), 0.0);
+  // The CFD ran 2 s of flow in whole steps: 50 exchanges of 0.04 s.
+  const auto& solver = b["solver"]["solver"];
+  ASSERT_TRUE(solver.is_object());
+  EXPECT_EQ(solver["steps"].get<long long>(), std::llround(2.0 / solver["dt_s"].get<double>()));
+  // The real-time factor is CFD time over the wall time of the CFD's steps.
+  // The bridge sums it from the replies (each exchange's slowest-rank wall
+  // time, rounded to the ns), the solver from the same steps' wall times:
+  // they agree to the rounding of 50 replies (25 ns, below 1e-6 of any run
+  // that takes 25 ms or more). The steps ran inside this test's own clock,
+  // so the factor is at least the CFD time over that clock's wall time.
+  const double rtf = b["cfd_real_time_factor"].get<double>();
+  EXPECT_NEAR(rtf, solver["real_time_factor"].get<double>(), 1e-6 * rtf);
+  EXPECT_GE(rtf, b["cfd_sim_time_s"].get<double>() / test_wall_s) << "test wall " << test_wall_s << " s";
   EXPECT_GT(b["mg_cycles_per_step"].get<double>(), 0.9);
   EXPECT_NEAR(b["cfd_sim_time_s"].get<double>(), 2.0, 1e-9);
   for (const char* p : {"pilcfd-cfd-bridge", "pilcfd-cfd-solver/0", "pilcfd-cfd-solver/1"})

@@ -1,11 +1,11 @@
-#include "bridge/coupled_solver.hpp"
+#include "coupled/coupled_solver.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
 
-#include "app/process.hpp"
-#include "bridge/search_thread.hpp"
+#include "coupled/search_thread.hpp"
+#include "pilcfd/common/process.hpp"
 
 namespace pilcfd::cfd {
 namespace {
@@ -281,7 +281,7 @@ struct CoupledSolver::Impl {
     run.finish();
     const nlohmann::json solver = run.report();
     std::vector<double> cpu(static_cast<std::size_t>(size));
-    const double mine = process_cpu_seconds();
+    const double mine = process::cpu_seconds();
     MPI_Gather(&mine, 1, MPI_DOUBLE, cpu.data(), 1, MPI_DOUBLE, 0, xcomm);
     if (!link) return;
     nlohmann::json j;

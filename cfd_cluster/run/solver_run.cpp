@@ -1,0 +1,174 @@
+#include "run/solver_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "io/checkpoint.hpp"
+#include "io/slices.hpp"
+#include "io/vtk.hpp"
+#include "run/set_up.hpp"
+
+namespace pilcfd::cfd {
+
+SolverRun::SolverRun(CaseConfig cfg, MPI_Comm world, RunOptions opt)
+    : m_cfg(std::move(cfg)), m_opt(opt), m_cfl(m_cfg), m_diagnostics(m_cfg), m_statistics(m_opt.warmup_steps) {
+  m_out = m_opt.out_dir.empty() ? m_cfg.output.dir : m_opt.out_dir;
+  m_comm = decompose(m_cfg, world);
+  m_timer = std::make_unique<WallPhaseTimer>(*m_comm);
+  m_solver = build_flow_solver(m_cfg, *m_comm, m_timer.get());
+  m_locator = std::make_unique<CellLocator>(m_solver->block());
+  m_deposition = std::make_unique<ForceDeposition>(*m_solver);
+  m_sources = cfd::prescribed_sources(m_cfg);
+  set_initial_flow(m_cfg, *m_solver);
+  if (m_opt.write_outputs && m_cfg.output.airwake.enabled)
+    m_airwake = std::make_unique<AirwakeWriter>(m_out / "airwake.h5", m_cfg.output.airwake, m_comm->rank());
+  m_timer->reset();
+}
+
+SolverRun::~SolverRun() = default;
+
+void SolverRun::set_progress(std::function<void()> hook) { m_timer->set_progress(std::move(hook)); }
+
+void SolverRun::output(bool last) {
+  ScopedPhase phase(m_timer.get(), Phase::output);
+  if (!m_opt.write_outputs) return;
+  const long long s = m_solver->step_count();
+  const auto& o = m_cfg.output;
+  // Every `every` steps; at the end of the run (last) what the last step
+  // did not already write.
+  auto due = [&](long long every) { return every > 0 && (last ? s % every != 0 : s % every == 0); };
+  if (due(o.slice_every_steps))
+    for (std::size_t q = 0; q < o.slices.size(); ++q)
+      write_slice(m_out / "slices" / ("slice" + std::to_string(q) + "_step" + std::to_string(s) + ".txt"), *m_solver, o.slices[q]);
+  if (due(o.vtk_every_steps)) write_vtk(m_out / "vtk", "flow_step" + std::to_string(s), *m_solver);
+  if (due(o.checkpoint_every_steps)) write_checkpoint(m_out / "checkpoint", *m_solver);
+  if (m_airwake && !last) m_airwake->maybe_sample(*m_solver);
+}
+
+long long SolverRun::steps_in(double advance_s) const {
+  const double n = advance_s / m_cfg.dt_s;
+  const double r = std::round(n);
+  if (!(r >= 1.0) || std::fabs(n - r) > 1e-6 * r) return -1;
+  return static_cast<long long>(r);
+}
+
+AdvanceReport SolverRun::advance(std::span<const SourcePoint> sources, double advance_s) {
+  {
+    ScopedPhase phase(m_timer.get(), Phase::sources);
+    m_deposition->plan(sources, *m_locator, m_plan);
+  }
+  return advance(m_plan, advance_s);
+}
+
+AdvanceReport SolverRun::advance(const DepositPlan& plan, double advance_s) {
+  const long long steps = steps_in(advance_s);
+  if (steps < 0)
+    throw std::invalid_argument("advance of " + std::to_string(advance_s) + " s is not a whole number of time steps of " +
+                                std::to_string(m_cfg.dt_s) + " s");
+  AdvanceReport rep;
+  for (long long q = 0; q < steps; ++q) {
+    m_statistics.begin_step(*m_timer);
+    MPI_Barrier(m_comm->cart());
+    const auto s0 = std::chrono::steady_clock::now();
+    // 1. sources: held through the exchange (the force field stays
+    //    deposited over its steps).
+    if (q == 0) {
+      ScopedPhase phase(m_timer.get(), Phase::sources);
+      m_solver->clear_forces();
+      apply_deposit(plan, *m_solver);
+    }
+    // 2-3. convection and projection.
+    const long long substeps_before = m_statistics.substeps(), cycles_before = m_statistics.poisson_cycles();
+    time_step();
+    rep.substeps += static_cast<int>(m_statistics.substeps() - substeps_before);
+    rep.poisson_cycles += static_cast<int>(m_statistics.poisson_cycles() - cycles_before);
+    // 4. sampling.
+    m_diagnostics.sample(*m_solver, m_timer.get());
+    // 5. output.
+    output(false);
+    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    const double wmax = m_comm->max(w);
+    m_statistics.end_step(w, wmax);
+    rep.wall_s += wmax;
+    ++rep.steps;
+  }
+  return rep;
+}
+
+void SolverRun::time_step() {
+  FlowSolver& S = *m_solver;
+  const double dt = m_cfg.dt_s;
+  double cfl = 0.0;
+  std::array<double, 3> at{};
+  {
+    ScopedPhase phase(m_timer.get(), Phase::convection);
+    cfl = S.cfl(dt, at);
+  }
+  m_diagnostics.observe_cfl(cfl, at, S.time_s());
+  const int nsub = m_cfl.substeps(cfl, at, S.step_count(), S.time_s());
+  const double t_before = S.time_s();
+  const long long step_before = S.step_count();
+  for (int k = 0; k < nsub; ++k) {
+    const StepReport r = S.step(dt / nsub);
+    m_statistics.record_substep(r);
+    if (!r.converged()) poisson_failed(r);
+  }
+  S.set_time(t_before + dt, step_before + 1);
+}
+
+void SolverRun::poisson_failed(const StepReport& r) {
+  // Every rank sees the same (global) residual, so all stop together.
+  const long long failures = m_solver->poisson_failures();
+  if (m_comm->rank() == 0)
+    std::fprintf(stderr,
+                 "pilcfd-cfd-solver: step %lld (ending at t = %.4f s): pressure solve stopped at poisson_max_cycles = %d with "
+                 "relative residual %.3e above poisson_rel_tol = %.3e (failure %lld; the run stops after "
+                 "poisson_failure_limit = %lld)\n",
+                 m_solver->step_count(), m_solver->time_s(), m_cfg.flow.poisson_max_cycles, r.poisson_residual,
+                 m_cfg.flow.poisson_rel_tol, failures, m_cfg.poisson_failure_limit);
+  if (failures > m_cfg.poisson_failure_limit)
+    throw std::runtime_error(m_cfg.file.string() + ": " + std::to_string(failures) +
+                             " pressure solves ended above cfd.numerics.poisson_rel_tol, more than "
+                             "cfd.numerics.poisson_failure_limit = " + std::to_string(m_cfg.poisson_failure_limit) +
+                             " (raise poisson_max_cycles, loosen poisson_rel_tol or lower dt_s)");
+}
+
+void SolverRun::finish() {
+  if (m_finished) return;
+  m_finished = true;
+  if (m_statistics.steps() > 0) output(true);
+  if (m_airwake) m_airwake->close();
+}
+
+nlohmann::json SolverRun::run() {
+  const long long steps = m_opt.steps >= 0 ? m_opt.steps : m_cfg.steps;
+  // The prescribed sources do not move: planned once.
+  m_deposition->plan(m_sources, *m_locator, m_plan);
+  for (long long q = 0; q < steps; ++q) advance(m_plan, m_cfg.dt_s);
+  finish();
+  return report();
+}
+
+nlohmann::json SolverRun::report() const {
+  const FlowSolver& S = *m_solver;
+  nlohmann::json j;
+  j["cells"] = m_cfg.cells();
+  j["ranks"] = m_comm->size();
+  j["decomposition"] = m_comm->dims();
+  j["dt_s"] = m_cfg.dt_s;
+  j["rk_stages"] = m_cfg.flow.rk_stages;
+  j["poisson_rel_tol"] = m_cfg.flow.poisson_rel_tol;
+  j["projection"] = m_cfg.flow.projection == Projection::final_stage ? "final_stage" : "every_stage";
+  j["sim_time_s"] = S.time_s();
+  j["poisson_failures"] = S.poisson_failures();
+  j["poisson_failure_limit"] = m_cfg.poisson_failure_limit;
+  j["coarse_solve"] = S.poisson().coarse_direct() ? "direct" : "jacobi_cg";
+  if (!S.coarse_solve_failure().empty()) j["coarse_solve_failure"] = S.coarse_solve_failure();
+  m_statistics.report(j, m_cfg, *m_comm, *m_timer, m_plan.faces.size());
+  m_diagnostics.report(j, S, m_statistics.steps());
+  return j;
+}
+
+}  // namespace pilcfd::cfd

@@ -1,0 +1,25 @@
+# The solver run (cfd_cluster/run/) through the executable and on 2 ranks.
+set(CFD_TEST_CASES ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
+
+# 2-rank functional tests (MPI main from tests/mpi): 1 and 2 ranks agree,
+# restart reproduces an uninterrupted run, multigrid against hypre.
+add_executable(test_cfd_mpi mpi_test.cpp)
+target_link_libraries(test_cfd_mpi PRIVATE pilcfd::cfd_run pilcfd_mpi_gtest_main pilcfd_warnings)
+target_compile_definitions(test_cfd_mpi PRIVATE PILCFD_TEST_CASES="${CFD_TEST_CASES}")
+add_test(NAME cfd.mpi_two_ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_cfd_mpi>)
+set_tests_properties(cfd.mpi_two_ranks PROPERTIES LABELS functional TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
+
+# The executable on the smoke scenario, 2 ranks (writes slices, VTK,
+# checkpoint and the HDF5 airwake into the build tree), and a refusal.
+add_test(NAME cfd.solver_smoke_2ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:pilcfd-cfd-solver>
+          --case ${PROJECT_SOURCE_DIR}/scenarios/bench_hover_4ft_smoke.toml --json --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_run)
+set_tests_properties(cfd.solver_smoke_2ranks PROPERTIES LABELS regression TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\"disk_velocity_over_vh\""
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
+add_test(NAME cfd.solver_refuses_bad_case
+  COMMAND $<TARGET_FILE:pilcfd-cfd-solver> --case ${CFD_TEST_CASES}/bad_unknown_key.toml)
+set_tests_properties(cfd.solver_refuses_bad_case PROPERTIES LABELS functional TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "refused: .*cfd.numerics.dt_seconds")
