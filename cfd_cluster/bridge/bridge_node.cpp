@@ -51,7 +51,6 @@ Exchange from_sample(const msg::RotorSources& s) {
 struct InFlight {
   std::uint64_t sequence = 0;
   std::uint32_t aircraft_id = 0;
-  std::vector<std::uint64_t> merged;  // older exchanges folded into this one (answered already)
   std::chrono::steady_clock::time_point sent_at;
 };
 
@@ -168,10 +167,7 @@ class Bridge {
       if (m_waiting.size() > 1 && m_link.in_flight() > 0) {
         // The solver is behind: fold the older waiting exchanges into the
         // newest (its advance, below, covers them) so CFD time keeps up with the sim's.
-        for (std::size_t i = 0; i + 1 < m_waiting.size(); ++i) {
-          answer_degraded(m_waiting[i].sequence, m_waiting[i].aircraft_id);
-          f.merged.push_back(m_waiting[i].sequence);
-        }
+        for (std::size_t i = 0; i + 1 < m_waiting.size(); ++i) answer_degraded(m_waiting[i].sequence, m_waiting[i].aircraft_id);
         m_waiting.erase(m_waiting.begin(), m_waiting.end() - 1);
       }
       Exchange& x = m_waiting.front();

@@ -1,5 +1,5 @@
 #pragma once
-// The search of one solver rank on its own thread (coupling.md, "Overlap"):
+// The search of one solver rank on its own thread (docs/cfd_bridge.md, "Search"):
 // while the flow step of exchange k runs on the main thread, this thread
 // locates exchange k+1's points and plans their deposition and sampling, so
 // the plans are ready when the step ends. One job at a time: submit() hands

@@ -1,7 +1,7 @@
 # The MPMD pattern of the coupled job (cfd_cluster/mpmd/), 1 + 2 processes
 # with their own main (tests/mpi/mpi_gtest_main.cpp), run through mpiexec.
 add_executable(test_mpi_mpmd mpmd_test.cpp)
-target_link_libraries(test_mpi_mpmd PRIVATE pilcfd_mpi_gtest_main pilcfd_warnings)
+target_link_libraries(test_mpi_mpmd PRIVATE pilcfd::cfd_mpmd pilcfd_mpi_gtest_main pilcfd_warnings)
 # As root (CI), Open MPI needs explicit permission; 3 processes on 2 cores need --oversubscribe.
 add_test(NAME mpi.mpmd_bridge_pattern
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe

@@ -1,12 +1,23 @@
-// The MPMD pattern the CFD bridge uses (coupling.md): `mpiexec -n 1 A : -n N B`,
-// the world split by MPI_APPNUM, an intercommunicator between the bridge (app
-// 0) and the solver's manager (app 1, rank 0), the manager broadcasting to its
-// workers and reducing their results back. Run with 1 + 2 processes.
+// The MPMD pattern the CFD bridge uses (docs/cfd_bridge.md, "Processes"):
+// `mpiexec -n 1 A : -n N B`, the world split by MPI_APPNUM, an
+// intercommunicator between the bridge (app 0) and the solver's manager (app
+// 1, rank 0), the manager broadcasting to its workers and reducing their
+// results back; then the same through the project's own code
+// (cfd_cluster/mpmd/: join_mpmd, BridgeLink and the manager's
+// intercommunicator link carrying an exchange, its reply, the stop and the
+// final report). Run with 1 + 2 processes.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <chrono>
 #include <numeric>
+#include <optional>
+#include <string>
+#include <thread>
 #include <vector>
+
+#include "mpmd/links.hpp"
+#include "mpmd/mpmd.hpp"
 
 namespace {
 
@@ -74,4 +85,92 @@ TEST(Mpmd, SourcesGoOutThroughTheIntercommunicatorAndResultsComeBack) {
   }
   MPI_Comm_free(&inter);
   MPI_Comm_free(&local);
+}
+
+TEST(Mpmd, JoinMpmdAndItsLinksCarryAnExchangeItsReplyAndTheFinalReport) {
+  using namespace pilcfd::cfd;
+  MpmdWorld w = join_mpmd(MPI_COMM_WORLD);
+  EXPECT_EQ(w.apps, 2);
+  EXPECT_EQ(w.app, app_number());
+  ASSERT_TRUE(w.coupled());
+  int local_size = 0, local_rank = 0;
+  MPI_Comm_size(w.local, &local_size);
+  MPI_Comm_rank(w.local, &local_rank);
+  EXPECT_EQ(local_size, w.app == 0 ? 1 : 2);
+
+  Exchange x;
+  x.sequence = 7;
+  x.sim_time_ns = 280'000'000;
+  x.advance_ns = 40'000'000;
+  x.aircraft_id = 3;
+  x.cylinder.hub_m = {1.0, 2.0, 3.0};
+  x.cylinder.radius_m = 9.5;
+  x.cylinder.half_height_m = 1.25;
+  x.sources = {{{1.0, 2.0, 3.1}, {0.0, 0.0, -1.0 / 3.0}}, {{1.5, 2.0, 2.9}, {1e-300, -0.0, 7.0}}};
+  x.queries = {{0.1, 0.2, 0.3}, {-4.0, 5.0, 6.0}, {7.0, 8.0, 9.0}};
+  const std::vector<std::array<double, 3>> velocity = {{1.0, -2.0, 0.1}, {0.0, 0.0, 0.0}, {3.0, 1.0 / 7.0, -9.0}};
+  // Every call is non-blocking: poll with a sleep, at most 20 s.
+  auto until = [](auto&& done) {
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > limit) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return true;
+  };
+  if (w.app == 0) {
+    BridgeLink bridge(w.inter);
+    bridge.send(x);
+    EXPECT_EQ(bridge.in_flight(), 1u);
+    std::optional<Reply> r;
+    ASSERT_TRUE(until([&] { return (r = bridge.poll()).has_value(); }));
+    EXPECT_EQ(bridge.in_flight(), 0u);
+    EXPECT_EQ(r->sequence, 7u);
+    EXPECT_EQ(r->status, ReplyStatus::degraded);
+    EXPECT_EQ(r->cfd_time_ns, 320'000'000);
+    EXPECT_EQ(r->steps, 1);
+    EXPECT_EQ(r->reason, "one query point outside");
+    EXPECT_EQ(r->velocity_mps, velocity);
+    Exchange stop;
+    stop.kind = ExchangeKind::stop;
+    bridge.send(stop);
+    std::optional<std::string> final_report;
+    ASSERT_TRUE(until([&] { return (final_report = bridge.poll_final()).has_value(); }));
+    EXPECT_EQ(*final_report, "{\"exchanges\": 1}");
+    EXPECT_TRUE(until([&] { return bridge.sends_done(); }));
+  } else if (local_rank == 0) {
+    auto manager = make_intercomm_link(w.inter);
+    EXPECT_TRUE(manager->poll_in_step());
+    manager->post();
+    Exchange got;
+    ASSERT_TRUE(until([&] { return manager->poll(got); }));
+    EXPECT_EQ(got.kind, ExchangeKind::advance);
+    EXPECT_EQ(got.sequence, x.sequence);
+    EXPECT_EQ(got.sim_time_ns, x.sim_time_ns);
+    EXPECT_EQ(got.advance_ns, x.advance_ns);
+    EXPECT_EQ(got.aircraft_id, x.aircraft_id);
+    EXPECT_EQ(got.cylinder.hub_m, x.cylinder.hub_m);
+    EXPECT_EQ(got.cylinder.radius_m, x.cylinder.radius_m);
+    ASSERT_EQ(got.sources.size(), x.sources.size());
+    for (std::size_t i = 0; i < x.sources.size(); ++i) {
+      EXPECT_EQ(got.sources[i].x_m, x.sources[i].x_m) << i;
+      EXPECT_EQ(got.sources[i].f_N, x.sources[i].f_N) << i;
+    }
+    EXPECT_EQ(got.queries, x.queries);
+    Reply r;
+    r.sequence = got.sequence;
+    r.status = ReplyStatus::degraded;
+    r.cfd_time_ns = got.sim_time_ns + got.advance_ns;
+    r.steps = 1;
+    r.reason = "one query point outside";
+    r.velocity_mps = velocity;
+    manager->send(r);
+    manager->post();
+    Exchange stop;
+    ASSERT_TRUE(until([&] { return manager->poll(stop); }));
+    EXPECT_EQ(stop.kind, ExchangeKind::stop);
+    manager->send_final("{\"exchanges\": 1}");
+    EXPECT_TRUE(until([&] { return manager->sent(); }));
+  }
+  leave_mpmd(w);
 }
