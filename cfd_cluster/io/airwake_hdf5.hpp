@@ -5,8 +5,9 @@
 //   /x_m, /y_m, /z_m        lattice coordinates (CFD frame)
 //   /time_s [nt]            sample times
 //   /velocity_mps [nt, nz, ny, nx, 3]
-// attributes: frame, rate_hz, version. The file is written under a .tmp
-// name and renamed when closed, so a reader never sees a half-written file.
+// attributes: frame, format ("pilcfd-airwake v1"), rate_hz. HDF5 writes
+// the file itself, under pilcfd::files::temporary_for(file); close() commits
+// it (files::commit), so a reader never sees a half-written file.
 
 #include <filesystem>
 #include <memory>

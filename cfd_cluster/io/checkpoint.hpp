@@ -3,9 +3,9 @@
 //
 // Layout in `dir`: one binary file per rank, rank<r>.step<N>.bin, and a text
 // manifest naming the newest complete set. Writing is atomic: each rank
-// writes a .tmp file, flushes it to disk and renames it; after a barrier rank
-// 0 writes manifest.tmp and renames it over the manifest. A crash at any
-// point leaves the previous manifest and its files intact. Restart refuses a
+// writes its file into place (pilcfd::files: a temporary, synced to disk,
+// renamed); after a barrier rank 0 writes the manifest the same way. A crash
+// at any point leaves the previous manifest and its files intact. Restart refuses a
 // different format version, rank count or grid.
 
 #include <filesystem>

@@ -1,7 +1,9 @@
 #pragma once
 // Cheap 2-D slices for live display and the validation figures: the cell
 // layer containing a plane, velocity magnitude and components, gathered to
-// rank 0 and written as text (format in docs/scenario-cfd.md).
+// rank 0 and written into place as text (pilcfd::files; its temporary is
+// "<file>.tmp", which the monitor skips). Format: docs/monitor.md, "CFD
+// slices".
 
 #include <filesystem>
 

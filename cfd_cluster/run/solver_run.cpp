@@ -54,14 +54,6 @@ long long SolverRun::steps_in(double advance_s) const {
   return static_cast<long long>(r);
 }
 
-AdvanceReport SolverRun::advance(std::span<const SourcePoint> sources, double advance_s) {
-  {
-    ScopedPhase phase(m_timer.get(), Phase::sources);
-    m_deposition->plan(sources, *m_locator, m_plan);
-  }
-  return advance(m_plan, advance_s);
-}
-
 AdvanceReport SolverRun::advance(const DepositPlan& plan, double advance_s) {
   const long long steps = steps_in(advance_s);
   if (steps < 0)

@@ -31,11 +31,9 @@
 
 #include <mpi.h>
 
-#include <array>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <span>
 #include <vector>
 
 #include "app/case_config.hpp"
@@ -77,11 +75,9 @@ class SolverRun {
   SolverRun& operator=(const SolverRun&) = delete;
 
   // Collective. Advances by `advance_s`, a whole number of time steps
-  // (std::invalid_argument otherwise), with `sources` (every rank passes the
-  // points it may hold; each deposits what falls on its faces).
-  AdvanceReport advance(std::span<const SourcePoint> sources, double advance_s);
-  // The same with the sources already planned on this rank (deposition()
-  // and locator(); the coupled run plans on its search thread).
+  // (std::invalid_argument otherwise), with the sources this rank has
+  // planned into `plan` (deposition() and locator(): each rank deposits
+  // what falls on its faces; the coupled run plans on its search thread).
   AdvanceReport advance(const DepositPlan& plan, double advance_s);
   // Collective: writes the outputs due at the end of the run (the last
   // step's slices, VTK, checkpoint) and closes the airwake file.
@@ -94,10 +90,6 @@ class SolverRun {
   // RunOptions') number of steps, finish(), report().
   nlohmann::json run();
 
-  // Whole time steps in an exchange of `advance_s`, or -1 if it is not a
-  // whole number of dt_s.
-  long long steps_in(double advance_s) const;
-
   // Called at the start of every phase of a step (main thread): the
   // coupled run progresses its non-blocking receives there, so exchange
   // k+1 arrives while step k runs. Empty: none.
@@ -109,9 +101,11 @@ class SolverRun {
   const CaseConfig& config() const { return m_cfg; }
   const CellLocator& locator() const { return *m_locator; }
   const ForceDeposition& deposition() const { return *m_deposition; }
-  const std::vector<SourcePoint>& prescribed_sources() const { return m_sources; }
 
  private:
+  // Whole time steps in an exchange of `advance_s`, or -1 if it is not a
+  // whole number of dt_s.
+  long long steps_in(double advance_s) const;
   // Phases 2-3 of one time step of dt, the forces already deposited.
   void time_step();
   // Reports a pressure solve that ended above its tolerance; throws past
