@@ -47,7 +47,8 @@ add_library(pilcfd_cfd_run STATIC run/solver_run.cpp run/set_up.cpp run/cfl_poli
 add_library(pilcfd::cfd_run ALIAS pilcfd_cfd_run)
 target_link_libraries(pilcfd_cfd_run PUBLIC pilcfd_cfd_app pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
 
-# The exchange: plain (common and the sources' plain types; no MPI, no DDS).
+# The exchange: plain (common and the sources' plain types; no MPI or DDS on
+# its include path, so an #include of either fails to build).
 add_library(pilcfd_cfd_exchange STATIC exchange/exchange.cpp)
 add_library(pilcfd::cfd_exchange ALIAS pilcfd_cfd_exchange)
 target_link_libraries(pilcfd_cfd_exchange PUBLIC pilcfd_cfd_core PRIVATE pilcfd_warnings)

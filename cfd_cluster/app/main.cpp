@@ -36,8 +36,8 @@ void print_result(const nlohmann::json& result, bool json) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The coupled run's search thread makes no MPI call.
   pilcfd::cfd::hold_freed_memory();
+  // MPI_THREAD_FUNNELED: the coupled run's search thread makes no MPI call.
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   MpmdWorld world = join_mpmd(MPI_COMM_WORLD);
