@@ -23,3 +23,6 @@ add_test(NAME cfd.solver_refuses_bad_case
   COMMAND $<TARGET_FILE:pilcfd-cfd-solver> --case ${CFD_TEST_CASES}/bad_unknown_key.toml)
 set_tests_properties(cfd.solver_refuses_bad_case PROPERTIES LABELS functional TIMEOUT 60
   PASS_REGULAR_EXPRESSION "refused: .*cfd.numerics.dt_seconds")
+
+# The run level's plain pieces (no MPI call): the CFL policy.
+pilcfd_add_gtest(NAME test_cfd_run SOURCES cfl_policy_test.cpp LIBS pilcfd::cfd_run LABELS unit)
