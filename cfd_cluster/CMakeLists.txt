@@ -5,7 +5,8 @@
 #   sources/   actuator-disk sources, cell search, deposition, sampling
 #   parallel/  MPI decomposition and halo exchange, hypre cross-check
 #   io/        checkpoint, VTK, slices, HDF5 airwake database
-#   app/       scenario parsing, the solver's time loop, the executable
+#   config/    the CFD half of a scenario file (case reader, no MPI, hypre or HDF5)
+#   app/       the solver's time loop, the executable
 #   bridge/    the coupled loop: the exchange (plain), the solver ranks' side
 #              and the bridge's (MPI), the bridge's DDS node, the coupling bench
 
@@ -33,9 +34,17 @@ add_library(pilcfd_cfd_io STATIC io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/a
 add_library(pilcfd::cfd_io ALIAS pilcfd_cfd_io)
 target_link_libraries(pilcfd_cfd_io PUBLIC pilcfd_cfd_parallel PRIVATE HDF5::HDF5 pilcfd_warnings)
 
-add_library(pilcfd_cfd_app STATIC app/case_config.cpp app/solver_run.cpp)
+# The case reader: what the launcher links to check a scenario's CFD half,
+# so it depends only on common/ and the plain solver library (the types it
+# fills, the grid axes, the primitives' and the disk's checks), not on MPI,
+# hypre or HDF5.
+add_library(pilcfd_cfd_config STATIC config/case_config.cpp)
+add_library(pilcfd::cfd_config ALIAS pilcfd_cfd_config)
+target_link_libraries(pilcfd_cfd_config PUBLIC pilcfd_cfd_core pilcfd::common PRIVATE pilcfd_warnings)
+
+add_library(pilcfd_cfd_app STATIC app/solver_run.cpp)
 add_library(pilcfd::cfd_app ALIAS pilcfd_cfd_app)
-target_link_libraries(pilcfd_cfd_app PUBLIC pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
+target_link_libraries(pilcfd_cfd_app PUBLIC pilcfd_cfd_config pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
 
 # The exchange without DDS or MPI, and the solver ranks' side of the loop.
 add_library(pilcfd_cfd_coupling STATIC bridge/exchange.cpp bridge/search_thread.cpp bridge/links.cpp

@@ -1,8 +1,9 @@
 # pilcfd_common: what every component may use and that knows nothing of DDS,
-# MPI or Asio: strict TOML configuration access, unit conversions, the
-# ground-effect references, and the runtime helpers every program shares
-# (files written into place, CPU seconds and stop signals, percentiles).
-add_library(pilcfd_common STATIC src/config.cpp src/files.cpp src/process.cpp)
+# MPI or Asio: strict TOML configuration access and the table of which part
+# reads each scenario section, unit conversions, the ground-effect
+# references, and the runtime helpers every program shares (files written
+# into place, CPU seconds and stop signals, percentiles).
+add_library(pilcfd_common STATIC src/config.cpp src/scenario_sections.cpp src/files.cpp src/process.cpp)
 add_library(pilcfd::common ALIAS pilcfd_common)
 target_include_directories(pilcfd_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pilcfd_common PRIVATE tomlplusplus::tomlplusplus pilcfd_warnings)

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "app/solver_run.hpp"
 #include "bridge/coupled_solver.hpp"
 #include "bridge/mpmd.hpp"

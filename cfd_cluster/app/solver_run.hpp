@@ -29,7 +29,7 @@
 #include <span>
 #include <vector>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "io/airwake_hdf5.hpp"
 #include "numerics/flow_solver.hpp"
 #include "parallel/mpi_comm.hpp"

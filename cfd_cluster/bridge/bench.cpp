@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "app/process.hpp"
 #include "app/statistics.hpp"
 #include "bridge/job.hpp"

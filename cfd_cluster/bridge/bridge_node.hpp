@@ -27,7 +27,7 @@
 
 #include <filesystem>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "bridge/mpmd.hpp"
 
 namespace pilcfd::cfd {

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "bridge/bridge_node.hpp"
 #include "bridge/mpmd.hpp"
 #include "app/process.hpp"

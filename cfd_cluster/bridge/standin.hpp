@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "bridge/exchange.hpp"
 
 namespace pilcfd::cfd {

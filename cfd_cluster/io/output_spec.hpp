@@ -1,5 +1,5 @@
 #pragma once
-// What the scenario asks the I/O to write (parsed in app/case_config).
+// What the scenario asks the I/O to write (parsed in config/case_config).
 
 #include <array>
 

@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "children.hpp"
 #include "coupling/airwake_inflow.hpp"
 #include "pace.hpp"

@@ -18,7 +18,7 @@ add_test(NAME cfd.mpi_two_ranks
 set_tests_properties(cfd.mpi_two_ranks PROPERTIES LABELS functional TIMEOUT 300
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 
-pilcfd_add_gtest(NAME test_cfd_config SOURCES config_test.cpp LIBS pilcfd::cfd_app LABELS unit)
+pilcfd_add_gtest(NAME test_cfd_config SOURCES config_test.cpp LIBS pilcfd::cfd_config LABELS unit)
 target_compile_definitions(test_cfd_config PRIVATE ${CFD_TEST_DEFS})
 
 # The executable on the smoke scenario, 2 ranks (writes slices, VTK,

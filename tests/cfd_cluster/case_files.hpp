@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "pilcfd/common/config.hpp"
 
 namespace pilcfd::cfd::test {

@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "case_files.hpp"
 #include "pilcfd/common/config.hpp"
 
@@ -51,7 +51,7 @@ TEST(CaseConfig, ShippedBenchScenarioIsThePeerGrid) {
 }
 
 TEST(CaseConfig, WindOverDeckAndFlightSideSectionsAccepted) {
-  const CaseConfig c = load_case(write_case("ok", kBase + "[aircraft]\nmass_lb = 16000\n[pacing]\nmode = \"lockstep\"\n"));
+  const CaseConfig c = load_case(write_case("ok", kBase + "[aircraft]\nmass_lb = 16000\n[phases]\nfree_flight_s = 10\n"));
   EXPECT_NEAR(c.bc.wind_mps[0], 25.0 * 1852.0 / 3600.0, 1e-9);
   EXPECT_NEAR(c.bc.wind_mps[1], 0.0, 1e-12);
   const auto base30 = std::string(kBase).replace(kBase.find("wind_over_deck_deg = 0.0"), 24, "wind_over_deck_deg = 30.0");

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "case_files.hpp"
 #include "pilcfd/common/config.hpp"
 

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "app/solver_run.hpp"
 #include "geometry/primitives.hpp"
 #include "io/checkpoint.hpp"

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "pilcfd/common/config.hpp"
 #include "sources/disk.hpp"
 

@@ -1,8 +1,12 @@
 #pragma once
-// The CFD part of a scenario file (docs/cfd.md, 'Scenario keys'): grid, numerics,
-// boundaries, geometry, prescribed sources, output. Every key is read with
-// its unit and range; sections owned by the flight side are marked used and
-// left to it; unknown keys are errors (config::Table::finish).
+// The CFD half of a scenario file (docs/scenario-cfd.md): air and wind,
+// grid, numerics, boundaries, geometry, prescribed sources, output, and for
+// a coupled case the exchange and the rotor's start. Every key is read with
+// its unit and range; what the flight side owns
+// (pilcfd/common/scenario_sections.hpp) is left to it; unknown keys are
+// errors (config::Table::finish). A plain library (cfd_cluster/config/):
+// it depends on common/ and the solver's plain types only, so the launcher
+// checks a case without linking MPI, hypre or HDF5.
 
 #include <array>
 #include <filesystem>
@@ -35,7 +39,8 @@ struct OutputSpec {
 // exchange_every_steps counts these.
 inline constexpr double kFlightStepS = 0.01;
 
-// The CFD side of a coupled run ([coupling] mode "full"; a "oneway" scenario is refused: it flies on a database the CFD made beforehand). The
+// The CFD side of a coupled run ([coupling] mode "full"; a "oneway"
+// scenario is refused: it flies on a database the CFD made beforehand). The
 // flight side owns [coupling]; the CFD reads mode, cfd_timeout_s, and for
 // its start-up checks the exchange interval and the rotor it must hold.
 struct CouplingSpec {
