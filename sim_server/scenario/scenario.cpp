@@ -5,14 +5,17 @@
 #include <sstream>
 
 #include "fdm/atmosphere/atmosphere.hpp"
-#include "pilcfd/common/config.hpp"
-#include "pilcfd/common/units.hpp"
 #include "pace.hpp"
+#include "pilcfd/common/config.hpp"
+#include "pilcfd/common/scenario_sections.hpp"
+#include "pilcfd/common/units.hpp"
 
 namespace pilcfd::scenario {
 
 namespace u = pilcfd::units;
 using config::Table;
+using scenario_file::environment_key;
+using scenario_file::section;
 
 namespace {
 
@@ -76,17 +79,17 @@ void load_coupling(const Table& root, const Table& c, Scenario& s, const LoadOpt
       if (c.has(key)) throw c.error(key, "only used with mode = \"oneway\"");
     }
   }
-  if (k.mode == CouplingMode::full && !root.has("cfd")) {
+  if (k.mode == CouplingMode::full && !root.has(section("cfd"))) {
     throw c.error("mode", "\"full\" needs the [cfd] sections (grid, numerics, boundaries) in the same file");
   }
-  if (k.mode == CouplingMode::full && root.has("sources")) {
+  if (k.mode == CouplingMode::full && root.has(section("sources"))) {
     throw root.error("sources", "a coupled run takes its sources from the flight model; [sources] is for "
                                 "standalone CFD runs only");
   }
 }
 
 void load_flight(const Table& root, Scenario& s, const LoadOptions& opt) {
-  Table init = root.table("initial");
+  Table init = root.table(section("initial"));
   s.initial_speed_mps = u::kt_to_mps(init.number_or("speed_kt", 0.0, 0, 150));
   if (init.has("rotor_height_over_R")) {
     if (init.has("height_ft")) throw init.error("rotor_height_over_R", "give height_ft or rotor_height_over_R, not both");
@@ -104,19 +107,19 @@ void load_flight(const Table& root, Scenario& s, const LoadOptions& opt) {
     throw init.error("height_ft", "the CG must start above the ground at environment.ground_altitude_ft");
   }
 
-  Table phases = root.table("phases");
+  Table phases = root.table(section("phases"));
   s.freeze_s = phases.number_or("freeze_s", 0.0, 0, 60);
   s.free_flight_s = phases.number("free_flight_s", 0.01, 3'600);
 
-  if (auto c = root.table_opt("coupling")) load_coupling(root, *c, s, opt);
+  if (auto c = root.table_opt(section("coupling"))) load_coupling(root, *c, s, opt);
 
-  Table ctl = root.table("controller");
+  Table ctl = root.table(section("controller"));
   std::string mode = ctl.choice("mode", {"position_hold", "trajectory", "piloted"});
   s.controller = mode == "trajectory" ? ControllerMode::trajectory
                  : mode == "piloted"  ? ControllerMode::piloted
                                       : ControllerMode::position_hold;
   if (s.controller == ControllerMode::trajectory) {
-    auto points = root.table("trajectory").tables("points");
+    auto points = root.table(section("trajectory")).tables("points");
     if (points.size() < 2) {
       throw root.error("trajectory.points", "a trajectory needs at least 2 points");
     }
@@ -137,7 +140,7 @@ void load_flight(const Table& root, Scenario& s, const LoadOptions& opt) {
     if (s.trajectory.front().t_s != 0.0) {
       throw points.front().error("t_s", "the first trajectory point is at t_s = 0 (the start of free flight)");
     }
-  } else if (root.has("trajectory")) {
+  } else if (root.has(section("trajectory"))) {
     throw root.error("trajectory", "only used with controller.mode = \"trajectory\"");
   }
 
@@ -161,53 +164,47 @@ Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& opt
     os << in.rdbuf();
     s.text = os.str();
   }
-  s.name = root.string("name");
-  s.description = root.string_or("description", "");
+  // The CFD half (pilcfd-cfd-solver reads it strictly) is left to it.
+  scenario_file::leave_to_other_reader(root, scenario_file::Owner::flight);
+  s.name = root.string(section("name"));
+  s.description = root.string_or(section("description"), "");
 
-  // Owned by pilcfd-cfd-solver, which reads them strictly.
-  for (const char* k : {"cfd", "geometry", "sources"}) {
-    if (root.has(k)) root.mark_used(k);
-  }
-
-  Table aircraft = root.table("aircraft");
+  Table aircraft = root.table(section("aircraft"));
   s.aircraft_dir = aircraft.file_path("data_dir");
   s.loading = aircraft.string_or("loading", "");
   if (aircraft.has("weight_lb")) {
     s.weight_N = u::lbf_to_N(aircraft.number("weight_lb", 10'000, 24'000));
   }
 
-  Table env = root.table("environment");
-  s.origin_altitude_m = u::ft_to_m(env.number_or("altitude_ft", 0.0, -1'000, 20'000));
-  if (env.has("ground_altitude_ft")) {
-    s.ground_altitude_m = u::ft_to_m(env.number("ground_altitude_ft", -1'000, 20'000));
+  Table env = root.table(section("environment"));
+  s.origin_altitude_m = u::ft_to_m(env.number_or(environment_key("altitude_ft"), 0.0, -1'000, 20'000));
+  if (env.has(environment_key("ground_altitude_ft"))) {
+    s.ground_altitude_m = u::ft_to_m(env.number(environment_key("ground_altitude_ft"), -1'000, 20'000));
   }
-  // The CFD's keys of [environment] (pilcfd-cfd-solver reads them strictly).
-  for (const char* k : {"density_kgpm3", "kinematic_viscosity_m2ps", "wind_over_deck_deg"}) {
-    if (env.has(k)) env.mark_used(k);
-  }
-  s.latitude_deg = env.number_or("latitude_deg", 0.0, -90, 90);
-  s.longitude_deg = env.number_or("longitude_deg", 0.0, -180, 180);
-  if (env.has("density_altitude_ft")) {
-    s.density_altitude_m = u::ft_to_m(env.number("density_altitude_ft", -2'000, 20'000));
+  s.latitude_deg = env.number_or(environment_key("latitude_deg"), 0.0, -90, 90);
+  s.longitude_deg = env.number_or(environment_key("longitude_deg"), 0.0, -180, 180);
+  if (env.has(environment_key("density_altitude_ft"))) {
+    s.density_altitude_m = u::ft_to_m(env.number(environment_key("density_altitude_ft"), -2'000, 20'000));
   }
   // Steady wind: the trim and the whole flight are in it (gusts add to it).
-  const double wind_kt = env.number_or("wind_speed_kt", 0.0, 0, 60);
-  const double wind_from_deg = env.number_or("wind_from_deg", 0.0, 0, 360);
+  const double wind_kt = env.number_or(environment_key("wind_speed_kt"), 0.0, 0, 60);
+  const double wind_from_deg = env.number_or(environment_key("wind_from_deg"), 0.0, 0, 360);
   s.steady_wind_ned_mps = fdm::wind_from(u::kt_to_mps(wind_kt), u::deg_to_rad(wind_from_deg));
 
-  if (root.has("trim_sweep")) {
-    Table sweep = root.table("trim_sweep");
+  if (root.has(section("trim_sweep"))) {
+    Table sweep = root.table(section("trim_sweep"));
     for (double kt : sweep.numbers("speeds_kt", 0, 150, 1, 40)) {
       s.sweep_speeds_mps.push_back(u::kt_to_mps(kt));
     }
-    for (const char* k : {"initial", "phases", "controller", "trajectory", "disturbances"}) {
+    for (const std::string_view k : {section("initial"), section("phases"), section("controller"),
+                                     section("trajectory"), section("disturbances")}) {
       if (root.has(k)) throw root.error(k, "not used by a [trim_sweep] scenario");
     }
   } else {
     load_flight(root, s, opt);
   }
-  if (root.has("disturbances")) {
-    for (const auto& d : root.tables("disturbances")) {
+  if (root.has(section("disturbances"))) {
+    for (const auto& d : root.tables(section("disturbances"))) {
       d.choice("kind", {"wind_step"});
       WindStep w;
       w.start_s = d.number("start_s", 0, 3'600);
@@ -218,8 +215,8 @@ Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& opt
     }
   }
 
-  if (root.has("checks")) {
-    for (const auto& c : root.tables("checks")) {
+  if (root.has(section("checks"))) {
+    for (const auto& c : root.tables(section("checks"))) {
       Check k;
       k.name = c.choice("name", s.sweep_speeds_mps.empty() ? k_flight_checks : k_sweep_checks);
       k.limit = c.number("max", 0, 1e6);
@@ -229,8 +226,8 @@ Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& opt
     }
   }
 
-  if (root.has("output")) {
-    Table out = root.table("output");
+  if (root.has(section("output"))) {
+    Table out = root.table(section("output"));
     out.number_or("rate_hz", 100, 100, 100);  // one row per 0.01 s step
   }
   root.finish();

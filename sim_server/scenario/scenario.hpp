@@ -2,9 +2,10 @@
 // The flight side of a scenario file (scenarios.md): aircraft and loading,
 // environment, initial condition, phases, controller and trajectory,
 // disturbances, outputs and the scenario's own pass/fail checks. Units are
-// in the key names; everything here is SI. Sections owned by the CFD side
-// ([cfd], [geometry], [sources]) are left to pilcfd-cfd-solver, which checks
-// them strictly itself.
+// in the key names; everything here is SI. What the CFD side owns
+// ([cfd], [geometry], [sources] and its [environment] keys; the table in
+// pilcfd/common/scenario_sections.hpp) is left to its reader
+// (cfd_cluster/config/case_config.hpp), which checks it strictly.
 
 #include <Eigen/Core>
 #include <filesystem>
