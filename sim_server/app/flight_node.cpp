@@ -147,7 +147,8 @@ Eigen::Matrix3d c_ned_body(const fdm::StateVector& x) {
 class AirwakeSide final : public InflowPart {
  public:
   AirwakeSide(const scenario::Scenario& sc, scenario::FlightRun& run)
-      : m_run(run), m_field(coupling::airwake_inflow_for(sc, run.aircraft(), run.model().main_rotor())) {}
+      : m_run(run), m_field(coupling::airwake_inflow_for(sc.coupling.airwake, sc.steady_wind_ned_mps, sc.file, run.aircraft(),
+                                             run.model().main_rotor())) {}
 
   void choose_inflow() override {
     const fdm::StateVector& x = m_run.state();
@@ -214,7 +215,7 @@ class CoupledSide final : public InflowPart {
         m_wall(wall),
         m_pace(pace),
         m_opt(opt),
-        m_coupling(sc, run.aircraft(), run.model().main_rotor(), run.dt_s()),
+        m_coupling(sc.coupling, sc.cfd_wind_ned_mps, run.aircraft(), run.model().main_rotor(), run.dt_s()),
         m_link(links.participant(), wall) {
     m_run.set_want_segments(true);
     m_coupling.prefill(m_run.model(), m_run.state(), m_run.inputs());

@@ -14,7 +14,6 @@
 #include "commands.hpp"
 #include "flight_node.hpp"
 #include "flight_run.hpp"
-#include "pilcfd/common/config.hpp"
 #include "pilcfd/common/units.hpp"
 #include "pilcfd/net/clock.hpp"
 #include "trim_sweep.hpp"
@@ -81,16 +80,7 @@ CommandAction add_run_command(CLI::App& app) {
     std::vector<scenario::Scenario> scenarios;
     for (const auto& f : opt->scenarios) {
       scenarios.push_back(scenario::load_scenario(f));
-      if (opt->rotor_height_over_R) {
-        if (!scenarios.back().ground_altitude_m) {
-          throw config::ConfigError(f + ": --rotor-height-over-R needs a ground (environment.ground_altitude_ft)");
-        }
-        scenarios.back().initial_rotor_height_over_R = opt->rotor_height_over_R;
-      }
-      if (scenarios.back().controller == scenario::ControllerMode::piloted && pace.kind == scenario::Pace::lockstep) {
-        throw config::ConfigError(f + ": controller.mode = \"piloted\" needs --pace realtime or scaled:F (a pilot "
-                                      "cannot fly a lockstep run)");
-      }
+      scenario::apply_run_choices(scenarios.back(), {pace.paced(), opt->rotor_height_over_R});
     }
     std::vector<std::filesystem::path> dirs;
     for (const auto& sc : scenarios) {

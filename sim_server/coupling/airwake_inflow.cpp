@@ -81,24 +81,26 @@ bool AirwakeInflow::covers(const Vec3& cg_ned_m, const Mat3& c_ned_body) const {
   return true;
 }
 
-AirwakePlacement airwake_placement_for(const scenario::Scenario& sc, const AirwakeDatabase& db) {
-  const scenario::AirwakeSettings& a = sc.coupling.airwake;
+AirwakePlacement airwake_placement_for(const scenario::AirwakeSettings& airwake, const Vec3& steady_wind_ned_mps,
+                                       const std::filesystem::path& scenario_file, const AirwakeDatabase& db) {
   AirwakePlacement p;
-  p.wind_ned_mps = sc.steady_wind_ned_mps;
-  p.offset_ned_m = a.offset_ned_m;
-  p.start_s = a.start_s.value_or(db.first_time_s());
+  p.wind_ned_mps = steady_wind_ned_mps;
+  p.offset_ned_m = airwake.offset_ned_m;
+  p.start_s = airwake.start_s.value_or(db.first_time_s());
   if (p.start_s < db.first_time_s() || p.start_s > db.last_time_s()) {
-    throw AirwakeError(sc.file.string() + ": coupling.airwake_start_s: " + std::to_string(p.start_s) +
+    throw AirwakeError(scenario_file.string() + ": coupling.airwake_start_s: " + std::to_string(p.start_s) +
                        " s lies outside the record of " + db.file().string() + "; allowed: " +
                        std::to_string(db.first_time_s()) + " .. " + std::to_string(db.last_time_s()) + " s");
   }
   return p;
 }
 
-std::unique_ptr<AirwakeInflow> airwake_inflow_for(const scenario::Scenario& sc, const fdm::AircraftConfig& aircraft,
-                                                  const fdm::MainRotor& rotor) {
-  auto db = std::make_shared<const AirwakeDatabase>(AirwakeDatabase::open(sc.coupling.airwake.file));
-  const AirwakePlacement p = airwake_placement_for(sc, *db);
+std::unique_ptr<AirwakeInflow> airwake_inflow_for(const scenario::AirwakeSettings& airwake,
+                                                  const Vec3& steady_wind_ned_mps,
+                                                  const std::filesystem::path& scenario_file,
+                                                  const fdm::AircraftConfig& aircraft, const fdm::MainRotor& rotor) {
+  auto db = std::make_shared<const AirwakeDatabase>(AirwakeDatabase::open(airwake.file));
+  const AirwakePlacement p = airwake_placement_for(airwake, steady_wind_ned_mps, scenario_file, *db);
   return std::make_unique<AirwakeInflow>(std::move(db), p, aircraft, segment_radii(rotor));
 }
 

@@ -19,6 +19,7 @@
 // the stage; the CG position and the time are those of the step's start
 // (set_step): over a 0.01 s step the CG moves centimetres.
 
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -78,15 +79,18 @@ class AirwakeInflow final : public fdm::FlowField {
   double m_t_s = 0.0;
 };
 
-// The placement of a one-way scenario's database: its steady wind, the
-// airwake_offset_ft and airwake_start_s (default: the first frame). Throws
-// AirwakeError naming the scenario file and the key when airwake_start_s
-// lies outside the database's record.
-AirwakePlacement airwake_placement_for(const scenario::Scenario& sc, const AirwakeDatabase& db);
+// The placement of a one-way scenario's database: the scenario's steady
+// wind, its [coupling] airwake_offset_ft and airwake_start_s (default: the
+// first frame). Throws AirwakeError naming `scenario_file` and the key when
+// airwake_start_s lies outside the database's record.
+AirwakePlacement airwake_placement_for(const scenario::AirwakeSettings& airwake, const Vec3& steady_wind_ned_mps,
+                                       const std::filesystem::path& scenario_file, const AirwakeDatabase& db);
 
-// The field of a one-way scenario: opens and checks its database (throws
-// AirwakeError naming the file) and places it.
-std::unique_ptr<AirwakeInflow> airwake_inflow_for(const scenario::Scenario& sc, const fdm::AircraftConfig& aircraft,
-                                                  const fdm::MainRotor& rotor);
+// The field of a one-way scenario: opens and checks its database
+// (airwake.file; throws AirwakeError naming the file) and places it.
+std::unique_ptr<AirwakeInflow> airwake_inflow_for(const scenario::AirwakeSettings& airwake,
+                                                  const Vec3& steady_wind_ned_mps,
+                                                  const std::filesystem::path& scenario_file,
+                                                  const fdm::AircraftConfig& aircraft, const fdm::MainRotor& rotor);
 
 }  // namespace pilcfd::coupling

@@ -38,15 +38,15 @@ std::string seconds(double t) {
 
 }  // namespace
 
-RotorCoupling::RotorCoupling(const scenario::Scenario& sc, const fdm::AircraftConfig& aircraft,
-                             const fdm::MainRotor& rotor, double dt_s)
-    : m_settings(sc.coupling),
+RotorCoupling::RotorCoupling(const scenario::CouplingSettings& settings, const Vec3& cfd_far_field_wind_ned_mps,
+                             const fdm::AircraftConfig& aircraft, const fdm::MainRotor& rotor, double dt_s)
+    : m_settings(settings),
       m_dt_s(dt_s),
       m_segments_per_blade(rotor.segments()),
-      m_disk(disk_settings(sc.coupling), rotor_geometry_of(aircraft.main_rotor)),
+      m_disk(disk_settings(settings), rotor_geometry_of(aircraft.main_rotor)),
       m_inflow(m_disk.layout(), segment_radii(rotor), fdm::k_blades),
       m_controls(control_points_of(aircraft)),
-      m_far_field_wind_ned(sc.cfd_wind_ned_mps) {}
+      m_far_field_wind_ned(cfd_far_field_wind_ned_mps) {}
 
 void RotorCoupling::deposit(const fdm::Diagnostics& d, const fdm::StateVector& x, std::int64_t step) {
   if (d.rotor_aero.segment_count == 0) {

@@ -57,9 +57,10 @@ struct CouplingFigures {
 
 class RotorCoupling {
  public:
-  // `sc` gives the coupling settings and the CFD's far-field wind.
-  RotorCoupling(const scenario::Scenario& sc, const fdm::AircraftConfig& aircraft, const fdm::MainRotor& rotor,
-                double dt_s);
+  // `settings`: the scenario's [coupling]; `cfd_far_field_wind_ned_mps`: the
+  // steady wind the CFD's velocities carry (subtracted from its replies).
+  RotorCoupling(const scenario::CouplingSettings& settings, const Vec3& cfd_far_field_wind_ned_mps,
+                const fdm::AircraftConfig& aircraft, const fdm::MainRotor& rotor, double dt_s);
 
   // Fills the disk before the run: the rotor is turned one revolution with
   // the body held, from the trimmed state, and its loads deposited, so the

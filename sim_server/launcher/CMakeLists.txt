@@ -1,8 +1,10 @@
 # pilcfd: the launcher of a local topology (flight model, CFD bridge and
 # solver ranks, monitor). It checks both halves of a scenario before it
-# starts anything, so it links the scenario and CFD case readers.
+# starts anything, so it links the scenario reader and the CFD case reader
+# (pilcfd_cfd_config: no MPI, hypre or HDF5; the one-way database is opened
+# by pilcfd-sim itself).
 add_executable(pilcfd main.cpp children.cpp sweep.cpp)
-target_link_libraries(pilcfd PRIVATE pilcfd::scenario pilcfd::coupling pilcfd::cfd_app pilcfd::common CLI11::CLI11
+target_link_libraries(pilcfd PRIVATE pilcfd::scenario pilcfd::cfd_config pilcfd::common CLI11::CLI11
   nlohmann_json::nlohmann_json pilcfd_warnings)
 target_compile_definitions(pilcfd PRIVATE
   PILCFD_SIM_EXE="$<TARGET_FILE:pilcfd-sim>"

@@ -1,32 +1,44 @@
 // pilcfd: one command for the local topology of a scenario (docs/launcher.md).
 //
-//   pilcfd run SCENARIO [--out DIR] [--ranks N] [--pace P] [--monitor] [--no-plots]
+//   pilcfd run SCENARIO [--out DIR] [--ranks N] [--pace P] [--monitor] [--no-plots] [--cfd-command CMD]
 //
-// Checks the whole scenario (flight and CFD sections) before it starts
-// anything; then starts the CFD side (a coupled scenario: `mpirun -np 1
-// pilcfd-cfd-bridge : -np N pilcfd-cfd-solver`), the flight model
-// (pilcfd-sim run) and, with --monitor, pilcfd-monitor; waits for the
-// scenario to end or for Ctrl-C / SIGTERM; stops and reaps every child in
-// every case, also when one of them dies; and leaves the run folder: the
-// sim's timeseries.csv, summary.json (with every process's CPU seconds and
-// the CFD's figures merged in) and plots, the CFD's log, cfd_bridge.json and
-// slices under cfd/, monitor.json, and one log per process.
+// The steps of `pilcfd run` (run_command):
+//   1 checks: the whole scenario before anything starts: the flight half
+//     and the run's choices (the check pilcfd-sim run makes,
+//     scenario::apply_run_choices), the CFD half of a coupled scenario
+//     (cfd::load_case), what this build can start;
+//   2 stop signals: Ctrl-C / SIGTERM from here on stop the run, not the
+//     launcher;
+//   3 a one-way scenario's airwake database, when it is missing: made by
+//     running its airwake_case with pilcfd-cfd-solver (make_airwake);
+//   4 the run(s): one scenario (run_one), or a power sweep's OGE reference
+//     and each rotor height.
+// The steps of one run (run_one):
+//   1 the CFD side of a coupled scenario (`mpirun -np 1 pilcfd-cfd-bridge :
+//     -np N pilcfd-cfd-solver`, or --cfd-command);
+//   2 with --monitor, pilcfd-monitor, before the sim so that it sees the
+//     flight from its first state;
+//   3 the flight model (pilcfd-sim run);
+//   4 waiting for the flight to end or for a stop signal; every child is
+//     stopped and reaped in every case, also when one of them dies;
+//   5 the run folder's summary.json: the sim's, with every process's CPU
+//     seconds and the CFD's figures merged in.
+// The run folder also holds the sim's timeseries.csv and plots, the CFD's
+// log, cfd_bridge.json and slices under cfd/, monitor.json, and one log per
+// process.
 //
 // A one-way scenario ([coupling] mode = "oneway") starts no CFD: it flies
-// on its airwake database, which the launcher first makes, when it is
-// missing, by running the scenario's airwake_case with pilcfd-cfd-solver.
+// on its airwake database, which pilcfd-sim opens and places itself before
+// it writes anything (so the launcher links no HDF5).
 //
 // A power sweep scenario ([power_sweep]) flies an OGE reference and the
-// same ground-effect hover at several rotor heights, each a coupled run as
-// above, and writes one summary.json with P_IGE / P_OGE at constant thrust.
+// same ground-effect hover at several rotor heights, each a run as above,
+// and writes one summary.json with P_IGE / P_OGE at constant thrust.
 #include <signal.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <cmath>
-#include <cstdlib>
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,11 +49,11 @@
 #include <string>
 #include <vector>
 
-#include "config/case_config.hpp"
 #include "children.hpp"
-#include "coupling/airwake_inflow.hpp"
+#include "config/case_config.hpp"
 #include "pace.hpp"
-#include "pilcfd/common/config.hpp"
+#include "pilcfd/common/files.hpp"
+#include "pilcfd/common/process.hpp"
 #include "scenario.hpp"
 #include "sweep.hpp"
 
@@ -52,16 +64,26 @@ using nlohmann::json;
 namespace pilcfd::launcher {
 namespace {
 
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
+// What this build can start (a build without the DDS components has no
+// bridge and no monitor).
+#ifdef PILCFD_BRIDGE_EXE
+constexpr const char* k_bridge_exe = PILCFD_BRIDGE_EXE;
+#else
+constexpr const char* k_bridge_exe = nullptr;
+#endif
+#ifdef PILCFD_MONITOR_EXE
+constexpr const char* k_monitor_exe = PILCFD_MONITOR_EXE;
+#else
+constexpr const char* k_monitor_exe = nullptr;
+#endif
 
-void install_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
+// Open MPI refuses to run as root without these (containers, the CI).
+const std::vector<std::string> k_mpi_env = {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"};
+
+// After the flight has ended, the CFD and the monitor get this long to end
+// on their own (the sim's CMD_STOP, PHASE_ENDED), then SIGTERM, and 10 s
+// later SIGKILL.
+constexpr double k_shutdown_grace_s = 20.0;
 
 struct Options {
   std::string scenario;
@@ -71,7 +93,6 @@ struct Options {
   bool monitor = false;
   bool plots = true;
   std::string cfd_command;  // replaces the local mpirun line (a lab's cluster)
-  double shutdown_grace_s = 20.0;
 };
 
 json read_json(const fs::path& p) {
@@ -84,15 +105,7 @@ json read_json(const fs::path& p) {
   }
 }
 
-void write_json_atomically(const fs::path& p, const json& j) {
-  const fs::path tmp = p.string() + ".partial";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, p);
-}
+void write_json(const fs::path& p, const json& j) { files::write_text_atomically(p, j.dump(2) + "\n"); }
 
 std::vector<std::string> split_words(const std::string& s) {
   std::istringstream is(s);
@@ -101,85 +114,127 @@ std::vector<std::string> split_words(const std::string& s) {
   return w;
 }
 
-// One coupled (or uncoupled) run of one scenario into `dir`.
+// Step 1 of `pilcfd run`: everything a run needs, checked before anything starts.
+struct Plan {
+  fs::path file;                  // the file given, absolute
+  std::optional<PowerSweep> sweep;
+  fs::path flight_file;           // the scenario flown (a sweep's IGE hover)
+  scenario::Scenario sc;          // of flight_file
+  std::optional<scenario::Scenario> oge;  // a sweep's OGE reference
+  scenario::Pace pace;
+  int ranks = 0;
+  std::string name;
+  fs::path dir;                   // the run folder
+};
+
+Plan check_run(const Options& opt) {
+  Plan p;
+  p.file = fs::absolute(opt.scenario);
+  p.sweep = load_power_sweep(p.file);
+  p.flight_file = p.sweep ? p.sweep->ige_file : p.file;
+  scenario::LoadOptions lenient;
+  lenient.airwake_may_be_missing = true;  // made in step 3, from its airwake_case
+  p.sc = scenario::load_scenario(p.flight_file, lenient);
+  if (p.sweep) p.oge = scenario::load_scenario(p.sweep->oge_file);
+  const std::vector<const scenario::Scenario*> flown = {&p.sc, p.oge ? &*p.oge : nullptr};
+  for (const scenario::Scenario* s : flown) {
+    if (s != nullptr && s->coupling.mode == scenario::CouplingMode::full) cfd::load_case(s->file);
+  }
+  p.pace = scenario::parse_pace(opt.pace ? *opt.pace : p.sc.coupling.pace);
+  p.ranks = opt.ranks ? *opt.ranks : p.sc.coupling.ranks;
+  // The run's choices, as pilcfd-sim will check them: each height of a
+  // sweep, or the scenario as it is.
+  if (p.sweep) {
+    for (double z : p.sweep->rotor_heights_over_R) {
+      scenario::Scenario at_z = p.sc;
+      scenario::apply_run_choices(at_z, {p.pace.paced(), z});
+    }
+    scenario::apply_run_choices(*p.oge, {p.pace.paced(), std::nullopt});
+  } else {
+    scenario::apply_run_choices(p.sc, {p.pace.paced(), std::nullopt});
+  }
+  for (const scenario::Scenario* s : flown) {
+    if (s != nullptr && s->coupling.mode == scenario::CouplingMode::full && opt.cfd_command.empty() &&
+        k_bridge_exe == nullptr) {
+      throw std::runtime_error("this build has no pilcfd-cfd-bridge: a coupled run needs --cfd-command");
+    }
+  }
+  if (opt.monitor && k_monitor_exe == nullptr) {
+    throw std::runtime_error("this build has no pilcfd-monitor: --monitor is not available");
+  }
+  p.name = p.sweep ? p.sweep->name : p.sc.name;
+  p.dir = opt.out.empty() ? fs::path("runs") / p.name : fs::path(opt.out);
+  return p;
+}
+
+// One run of one scenario into `dir`.
 struct RunResult {
   int sim_status = -1;
   int cfd_status = 0;
   json summary;
 };
 
-RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, const fs::path& dir,
-                  const scenario::Pace& pace, int ranks, const Options& opt,
-                  const std::vector<std::string>& sim_extra_args) {
-  fs::create_directories(dir);
-  const bool coupled = sc.coupling.mode == scenario::CouplingMode::full;
-#ifndef PILCFD_BRIDGE_EXE
-  if (coupled && opt.cfd_command.empty()) {
-    throw std::runtime_error("this build has no pilcfd-cfd-bridge: a coupled run needs --cfd-command");
+// Step 1 of a run: the CFD side of a coupled scenario, its log in cfd/.
+std::unique_ptr<Child> start_cfd(const fs::path& scenario_file, const fs::path& dir, int ranks, const Options& opt) {
+  fs::create_directories(dir / "cfd");
+  const std::string out = (dir / "cfd").string();
+  std::vector<std::string> cmd;
+  if (!opt.cfd_command.empty()) {
+    cmd = split_words(opt.cfd_command);
+    for (const std::string& a : {std::string("--case"), scenario_file.string(), std::string("--out"), out}) cmd.push_back(a);
+  } else {
+    cmd = {"mpirun", "--oversubscribe", "-np", "1", k_bridge_exe, "--case", scenario_file.string(), "--out", out, ":",
+           "-np", std::to_string(ranks), PILCFD_SOLVER_EXE, "--case", scenario_file.string(), "--out", out};
   }
-#define PILCFD_BRIDGE_EXE ""
-#endif
-#ifndef PILCFD_MONITOR_EXE
-  if (opt.monitor) throw std::runtime_error("this build has no pilcfd-monitor: --monitor is not available");
-#define PILCFD_MONITOR_EXE ""
-#endif
-  std::unique_ptr<Child> cfd, sim, monitor;
-  std::vector<std::string> root_env = {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"};
-  if (coupled) {
-    fs::create_directories(dir / "cfd");
-    std::vector<std::string> cmd;
-    if (!opt.cfd_command.empty()) {
-      cmd = split_words(opt.cfd_command);
-      cmd.push_back("--case");
-      cmd.push_back(scenario_file.string());
-      cmd.push_back("--out");
-      cmd.push_back((dir / "cfd").string());
-    } else {
-      cmd = {"mpirun", "--oversubscribe", "-np", "1", PILCFD_BRIDGE_EXE, "--case", scenario_file.string(), "--out",
-             (dir / "cfd").string(), ":", "-np", std::to_string(ranks), PILCFD_SOLVER_EXE, "--case",
-             scenario_file.string(), "--out", (dir / "cfd").string()};
-    }
-    cfd = std::make_unique<Child>("cfd", cmd, dir / "cfd" / "cfd.log", std::string("  [cfd] "), root_env);
-  }
-  // The monitor before the sim, so it sees the flight from its first state.
-  if (opt.monitor) {
-    monitor = std::make_unique<Child>(
-        "monitor",
-        std::vector<std::string>{PILCFD_MONITOR_EXE, "--quiet", "--exit-on-end", "--json-summary",
-                                 (dir / "monitor.json").string(), "--cfd-slices", (dir / "cfd" / "slices").string()},
-        dir / "monitor.log", std::nullopt);
-  }
-  std::vector<std::string> sim_cmd = {PILCFD_SIM_EXE, "run", scenario_file.string(), "--pace", pace.text, "--out",
-                                      dir.string()};
-  if (opt.plots) sim_cmd.push_back("--plots");
-  for (const auto& a : sim_extra_args) sim_cmd.push_back(a);
-  sim = std::make_unique<Child>("sim", sim_cmd, dir / "sim.log", std::string("  [sim] "));
-  std::vector<Child*> all = {cfd.get(), sim.get(), monitor.get()};
+  return std::make_unique<Child>("cfd", cmd, dir / "cfd" / "cfd.log", std::string("  [cfd] "), k_mpi_env);
+}
 
-  // Wait for the flight to end (or a signal); the CFD bridge ends on the
-  // sim's CMD_STOP, the monitor on PHASE_ENDED; whoever is left after the
-  // grace period is stopped: SIGTERM, then SIGKILL.
+// Step 2 of a run: the monitor, its summary monitor.json.
+std::unique_ptr<Child> start_monitor(const fs::path& dir) {
+  return std::make_unique<Child>(
+      "monitor",
+      std::vector<std::string>{k_monitor_exe, "--quiet", "--exit-on-end", "--json-summary", (dir / "monitor.json").string(),
+                               "--cfd-slices", (dir / "cfd" / "slices").string()},
+      dir / "monitor.log", std::nullopt);
+}
+
+// Step 3 of a run: the flight model.
+std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& dir, const scenario::Pace& pace,
+                                 const Options& opt, const std::vector<std::string>& sim_extra_args) {
+  std::vector<std::string> cmd = {PILCFD_SIM_EXE, "run", scenario_file.string(), "--pace", pace.text, "--out",
+                                  dir.string()};
+  if (opt.plots) cmd.push_back("--plots");
+  for (const auto& a : sim_extra_args) cmd.push_back(a);
+  return std::make_unique<Child>("sim", cmd, dir / "sim.log", std::string("  [sim] "));
+}
+
+// Step 4 of a run: waits for the flight to end (or a stop signal, passed
+// on to the sim); the CFD bridge ends on the sim's CMD_STOP, the monitor on
+// PHASE_ENDED; whoever is left after the grace period is stopped: SIGTERM,
+// then SIGKILL.
+void wait_for_the_flight(Child& sim, Child* cfd, Child* monitor) {
+  const std::vector<Child*> all = {cfd, &sim, monitor};
   bool forwarded = false;
   bool cfd_reported = false;
   std::optional<std::chrono::steady_clock::time_point> stop_at;
   for (;;) {
     pump_all(all, 200ms);
-    if (g_signal.load() != 0 && !forwarded) {
-      std::cerr << "pilcfd: signal " << g_signal.load() << ": stopping the run\n";
-      sim->signal_group(SIGTERM);
+    if (process::stop_requested() && !forwarded) {
+      std::cerr << "pilcfd: signal " << process::stop_signal() << ": stopping the run\n";
+      sim.signal_group(SIGTERM);
       forwarded = true;
     }
-    if (cfd && cfd->ended() && cfd->status() != 0 && !cfd_reported && !sim->ended()) {
+    if (cfd != nullptr && cfd->ended() && cfd->status() != 0 && !cfd_reported && !sim.ended()) {
       std::cerr << "pilcfd: the CFD side failed (" << cfd->status_text()
                 << "); the flight model falls back to its own inflow after its timeout\n";
       cfd_reported = true;
     }
-    const bool others_running = (cfd && !cfd->ended()) || (monitor && !monitor->ended());
-    if (sim->ended() && !others_running) break;
-    if (sim->ended() && !stop_at) stop_at = std::chrono::steady_clock::now();
+    const bool others_running = (cfd != nullptr && !cfd->ended()) || (monitor != nullptr && !monitor->ended());
+    if (sim.ended() && !others_running) return;
+    if (sim.ended() && !stop_at) stop_at = std::chrono::steady_clock::now();
     if (stop_at) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - *stop_at).count();
-      const int sig = waited > opt.shutdown_grace_s + 10.0 ? SIGKILL : waited > opt.shutdown_grace_s ? SIGTERM : 0;
+      const int sig = waited > k_shutdown_grace_s + 10.0 ? SIGKILL : waited > k_shutdown_grace_s ? SIGTERM : 0;
       if (sig != 0) {
         for (Child* c : all) {
           if (c != nullptr && !c->ended()) c->signal_group(sig);
@@ -187,19 +242,21 @@ RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, c
       }
     }
   }
+}
 
-  RunResult r;
-  r.sim_status = sim->status();
-  r.cfd_status = cfd ? cfd->status() : 0;
+// Step 5 of a run: the sim's summary.json (or one saying it has none) with
+// the CFD bridge's figures and every process's CPU seconds merged in.
+json merged_summary(const fs::path& scenario_file, const scenario::Scenario& sc, const fs::path& dir, const Child& sim,
+                    const Child* cfd, const Child* monitor) {
   json summary = read_json(dir / "summary.json");
   if (summary.is_null()) {
     summary = {{"scenario", {{"name", sc.name}, {"file", scenario_file.string()}}},
                {"passed", false},
-               {"error", "pilcfd-sim ended (" + sim->status_text() + ") without a summary; see sim.log"}};
+               {"error", "pilcfd-sim ended (" + sim.status_text() + ") without a summary; see sim.log"}};
   }
   json cpu = summary.contains("process_cpu_s") ? summary["process_cpu_s"] : json::object();
-  json launcher = {{"sim", {{"status", sim->status_text()}, {"cpu_s", sim->cpu_s()}}}};
-  if (cfd) {
+  json launcher = {{"sim", {{"status", sim.status_text()}, {"cpu_s", sim.cpu_s()}}}};
+  if (cfd != nullptr) {
     const json bridge = read_json(dir / "cfd" / "cfd_bridge.json");
     if (bridge.is_object()) {
       if (bridge.contains("process_cpu_s") && bridge["process_cpu_s"].is_object()) {
@@ -214,22 +271,38 @@ RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, c
     launcher["cfd"] = {{"status", cfd->status_text()}, {"cpu_s_with_ranks", cfd->cpu_s()}};
     if (cfd->status() != 0) summary["cfd_failed"] = "the CFD side ended with " + cfd->status_text();
   }
-  if (monitor) {
+  if (monitor != nullptr) {
     launcher["monitor"] = {{"status", monitor->status_text()}, {"cpu_s", monitor->cpu_s()}};
     cpu["pilcfd-monitor"] = monitor->cpu_s();
   }
   summary["process_cpu_s"] = cpu;
   summary["launcher"] = launcher;
-  write_json_atomically(dir / "summary.json", summary);
-  r.summary = summary;
+  return summary;
+}
+
+RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, const fs::path& dir,
+                  const scenario::Pace& pace, int ranks, const Options& opt,
+                  const std::vector<std::string>& sim_extra_args) {
+  fs::create_directories(dir);
+  std::unique_ptr<Child> cfd;
+  if (sc.coupling.mode == scenario::CouplingMode::full) cfd = start_cfd(scenario_file, dir, ranks, opt);  // 1
+  std::unique_ptr<Child> monitor;
+  if (opt.monitor) monitor = start_monitor(dir);                                                           // 2
+  const std::unique_ptr<Child> sim = start_sim(scenario_file, dir, pace, opt, sim_extra_args);              // 3
+  wait_for_the_flight(*sim, cfd.get(), monitor.get());                                                     // 4
+  RunResult r;                                                                                             // 5
+  r.sim_status = sim->status();
+  r.cfd_status = cfd ? cfd->status() : 0;
+  r.summary = merged_summary(scenario_file, sc, dir, *sim, cfd.get(), monitor.get());
+  write_json(dir / "summary.json", r.summary);
   return r;
 }
 
-// A one-way scenario's airwake database, when it is not there: runs the
-// CFD case that writes it (airwake_case, standalone, `ranks` ranks) into a
-// scratch folder next to it and renames the file into place only when the
-// run succeeded, so a half-made database never takes its name. The CFD's
-// log is left beside it (FILE.log).
+// Step 3 of `pilcfd run`: a one-way scenario's airwake database, when it is
+// not there: runs the CFD case that writes it (airwake_case, standalone,
+// `ranks` ranks) into a scratch folder next to it and renames the file into
+// place only when the run succeeded, so a half-made database never takes
+// its name. The CFD's log is left beside it (FILE.log).
 void make_airwake(const scenario::Scenario& sc, int ranks) {
   const scenario::AirwakeSettings& a = sc.coupling.airwake;
   const cfd::CaseConfig c = cfd::load_case(a.make_case);
@@ -245,12 +318,11 @@ void make_airwake(const scenario::Scenario& sc, int ranks) {
             << " solver rank(s) from " << a.make_case.string() << " (log " << log.string() << ")\n";
   Child cfd("airwake", {"mpirun", "--oversubscribe", "-np", std::to_string(ranks), PILCFD_SOLVER_EXE, "--case",
                         a.make_case.string(), "--out", scratch.string()},
-            scratch / "cfd.log", std::string("  [airwake cfd] "),
-            {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"});
+            scratch / "cfd.log", std::string("  [airwake cfd] "), k_mpi_env);
   bool forwarded = false;
   while (!cfd.ended()) {
     pump_all({&cfd}, 200ms);
-    if (g_signal.load() != 0 && !forwarded) {
+    if (process::stop_requested() && !forwarded) {
       cfd.signal_group(SIGTERM);
       forwarded = true;
     }
@@ -262,7 +334,7 @@ void make_airwake(const scenario::Scenario& sc, int ranks) {
     throw std::runtime_error("the CFD run that makes " + a.file.string() + " failed (" + cfd.status_text() +
                              "); see " + log.string());
   }
-  fs::rename(made, a.file);
+  files::commit(made, a.file);
   fs::remove_all(scratch);
   std::cout << "pilcfd: " << sc.name << ": made " << a.file.string() << " (" << fs::file_size(a.file) << " bytes, CFD "
             << cfd.cpu_s() << " CPU s)\n";
@@ -291,68 +363,58 @@ void print_cpu(const json& summary) {
   std::cout << "\n";
 }
 
-int run_command(const Options& opt) {
-  // Everything is checked before anything starts.
-  const fs::path file = fs::absolute(opt.scenario);
-  const std::optional<PowerSweep> sweep = load_power_sweep(file);
-  const fs::path flight_file = sweep ? sweep->ige_file : file;
-  scenario::LoadOptions lenient;
-  lenient.airwake_may_be_missing = true;  // made below, from its airwake_case
-  scenario::Scenario sc = scenario::load_scenario(flight_file, lenient);
-  std::optional<scenario::Scenario> oge;
-  if (sweep) oge = scenario::load_scenario(sweep->oge_file);
-  for (const scenario::Scenario* s : {&sc, oge ? &*oge : nullptr}) {
-    if (s != nullptr && s->coupling.mode == scenario::CouplingMode::full) cfd::load_case(s->file);
-  }
-  const scenario::Pace pace = scenario::parse_pace(opt.pace ? *opt.pace : sc.coupling.pace);
-  const int ranks = opt.ranks ? *opt.ranks : sc.coupling.ranks;
-  const std::string name = sweep ? sweep->name : sc.name;
-  install_signals();
-  if (sc.coupling.mode == scenario::CouplingMode::oneway) {
-    // One-way: no CFD during the flight; its database must be there (made
-    // now if missing) and good before the sim starts.
-    if (sc.coupling.airwake.missing) make_airwake(sc, ranks);
-    if (g_signal.load() != 0) return 130;
-    coupling::airwake_placement_for(sc, coupling::AirwakeDatabase::open(sc.coupling.airwake.file));
-  }
-  const fs::path dir = opt.out.empty() ? fs::path("runs") / name : fs::path(opt.out);
-  if (!sweep) {
-    const char* mode = sc.coupling.mode == scenario::CouplingMode::full     ? "coupled"
-                       : sc.coupling.mode == scenario::CouplingMode::oneway ? "one-way on its airwake database"
-                                                                            : "uncoupled";
-    std::cout << "pilcfd: " << sc.name << ": " << mode
-              << ", pace " << pace.text << (sc.coupling.mode == scenario::CouplingMode::full
-                                                ? ", " + std::to_string(ranks) + " solver ranks"
-                                                : std::string())
-              << " -> " << dir.string() << "\n";
-    const RunResult r = run_one(file, sc, dir, pace, ranks, opt, {});
-    print_cpu(r.summary);
-    if (opt.monitor) print_monitor(dir / "monitor.json");
-    if (g_signal.load() != 0) return 130;
-    if (r.sim_status == 0 && r.cfd_status != 0) return 6;
-    return r.sim_status;
-  }
-  // Power sweep: the OGE reference first, then each height.
-  std::cout << "pilcfd: " << name << ": OGE reference and " << sweep->rotor_heights_over_R.size()
-            << " rotor heights, pace " << pace.text << " -> " << dir.string() << "\n";
+// Step 4 of `pilcfd run` for one scenario.
+int fly_scenario(const Plan& p, const Options& opt) {
+  const scenario::Scenario& sc = p.sc;
+  const char* mode = sc.coupling.mode == scenario::CouplingMode::full     ? "coupled"
+                     : sc.coupling.mode == scenario::CouplingMode::oneway ? "one-way on its airwake database"
+                                                                          : "uncoupled";
+  std::cout << "pilcfd: " << sc.name << ": " << mode << ", pace " << p.pace.text
+            << (sc.coupling.mode == scenario::CouplingMode::full ? ", " + std::to_string(p.ranks) + " solver ranks"
+                                                                 : std::string())
+            << " -> " << p.dir.string() << "\n";
+  const RunResult r = run_one(p.file, sc, p.dir, p.pace, p.ranks, opt, {});
+  print_cpu(r.summary);
+  if (opt.monitor) print_monitor(p.dir / "monitor.json");
+  if (process::stop_requested()) return 130;
+  if (r.sim_status == 0 && r.cfd_status != 0) return 6;
+  return r.sim_status;
+}
+
+// Step 4 of `pilcfd run` for a power sweep: the OGE reference first, then each height.
+int fly_sweep(const Plan& p, const Options& opt) {
+  const PowerSweep& sweep = *p.sweep;
+  std::cout << "pilcfd: " << p.name << ": OGE reference and " << sweep.rotor_heights_over_R.size()
+            << " rotor heights, pace " << p.pace.text << " -> " << p.dir.string() << "\n";
   std::vector<SweepPoint> points;
-  const RunResult ref = run_one(sweep->oge_file, *oge, dir / "oge", pace, ranks, opt, {});
+  const RunResult ref = run_one(sweep.oge_file, *p.oge, p.dir / "oge", p.pace, p.ranks, opt, {});
   int rc = ref.sim_status;
-  for (double z : sweep->rotor_heights_over_R) {
-    if (g_signal.load() != 0) break;
+  for (double z : sweep.rotor_heights_over_R) {
+    if (process::stop_requested()) break;
     std::ostringstream tag;
     tag << "z_" << z << "R";
     std::ostringstream zs;
     zs << z;
-    const RunResult r = run_one(flight_file, sc, dir / tag.str(), pace, ranks, opt, {"--rotor-height-over-R", zs.str()});
+    const RunResult r =
+        run_one(p.flight_file, p.sc, p.dir / tag.str(), p.pace, p.ranks, opt, {"--rotor-height-over-R", zs.str()});
     rc = std::max(rc, r.sim_status);
     points.push_back(SweepPoint{z, r.summary});
   }
-  const json summary = sweep_summary(*sweep, ref.summary, points, g_signal.load() != 0);
-  write_json_atomically(dir / "summary.json", summary);
+  const json summary = sweep_summary(sweep, ref.summary, points, process::stop_requested());
+  write_json(p.dir / "summary.json", summary);
   print_sweep(summary);
-  if (g_signal.load() != 0) return 130;
+  if (process::stop_requested()) return 130;
   return summary.value("passed", false) ? rc : std::max(rc, 1);
+}
+
+int run_command(const Options& opt) {
+  const Plan plan = check_run(opt);  // 1
+  process::install_stop_signals();   // 2
+  if (plan.sc.coupling.mode == scenario::CouplingMode::oneway && plan.sc.coupling.airwake.missing) {
+    make_airwake(plan.sc, plan.ranks);  // 3
+  }
+  if (process::stop_requested()) return 130;
+  return plan.sweep ? fly_sweep(plan, opt) : fly_scenario(plan, opt);  // 4
 }
 
 }  // namespace

@@ -148,6 +148,20 @@ void load_flight(const Table& root, Scenario& s, const LoadOptions& opt) {
 
 }  // namespace
 
+void apply_run_choices(Scenario& sc, const RunChoices& choices) {
+  if (choices.rotor_height_over_R) {
+    if (!sc.ground_altitude_m) {
+      throw config::ConfigError(sc.file.string() +
+                                ": --rotor-height-over-R needs a ground (environment.ground_altitude_ft)");
+    }
+    sc.initial_rotor_height_over_R = choices.rotor_height_over_R;
+  }
+  if (sc.controller == ControllerMode::piloted && !choices.paced) {
+    throw config::ConfigError(sc.file.string() + ": controller.mode = \"piloted\" needs --pace realtime or scaled:F (a pilot "
+                                                 "cannot fly a lockstep run)");
+  }
+}
+
 std::string airwake_make_command(const Scenario& sc) {
   const AirwakeSettings& a = sc.coupling.airwake;
   return "mpirun --oversubscribe -np " + std::to_string(sc.coupling.ranks) + " pilcfd-cfd-solver --case " +

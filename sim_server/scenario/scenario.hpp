@@ -118,6 +118,18 @@ struct LoadOptions {
 // the file, the key and the allowed range.
 Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& options = {});
 
+// What a command adds to a scenario file for one run.
+struct RunChoices {
+  bool paced = false;                         // realtime or scaled:F (not lockstep)
+  std::optional<double> rotor_height_over_R;  // --rotor-height-over-R: overrides initial.height_ft
+};
+
+// The check of a scenario against a run's choices that pilcfd-sim run and
+// pilcfd run share (docs/launcher.md, "Checks"): applies the rotor height
+// (it needs the ground) and refuses a piloted scenario at lockstep pace (a
+// pilot cannot fly it). Throws config::ConfigError naming the file.
+void apply_run_choices(Scenario& sc, const RunChoices& choices);
+
 // The command that writes a one-way scenario's airwake database from its
 // airwake_case (for messages; the launcher runs the same).
 std::string airwake_make_command(const Scenario& sc);

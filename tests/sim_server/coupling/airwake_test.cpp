@@ -275,7 +275,8 @@ TEST(AirwakeInflow, AUniformUpdraftFliesLikeTheSameWindStep) {
                               std::to_string(-5.0 / 0.3048) + "\n")));
   const scenario::Scenario calm = scenario::load_scenario(write_text("calm.toml", hover_text("")));
   scenario::FlightRun a(one), b(gust), c(calm);
-  const auto field = airwake_inflow_for(one, a.aircraft(), a.model().main_rotor());
+  const auto field =
+      airwake_inflow_for(one.coupling.airwake, one.steady_wind_ned_mps, one.file, a.aircraft(), a.model().main_rotor());
   double max_dpos = 0.0, max_dz_gust = 0.0, max_dctl = 0.0;
   while (!a.done()) {
     const Vec3 cg = a.state().segment<3>(fdm::sx::position);
@@ -343,7 +344,7 @@ TEST(AirwakeScenario, KeysAreReadCheckedAndAMissingFileIsNamed) {
   const scenario::Scenario late = scenario::load_scenario(write_text(
       "late.toml", hover_text("[coupling]\nmode = \"oneway\"\nairwake_file = \"keys.h5\"\nairwake_start_s = 0.6\n")));
   try {
-    airwake_placement_for(late, AirwakeDatabase::open(db));
+    airwake_placement_for(late.coupling.airwake, late.steady_wind_ned_mps, late.file, AirwakeDatabase::open(db));
     ADD_FAILURE() << "a start past the record was taken";
   } catch (const AirwakeError& e) {
     msg = e.what();

@@ -19,12 +19,12 @@ namespace {
 struct Fixture {
   fdm::Model model{fdm::test::uh60a()};
   fdm::TrimResult trim = fdm::Trimmer(model).solve(fdm::FlightCondition{});
-  scenario::Scenario sc = [] {
-    scenario::Scenario s;
-    s.coupling.mode = scenario::CouplingMode::full;
+  scenario::CouplingSettings settings = [] {
+    scenario::CouplingSettings s;
+    s.mode = scenario::CouplingMode::full;
     return s;
   }();
-  RotorCoupling c{sc, model.config(), model.main_rotor(), 0.01};
+  RotorCoupling c{settings, Vec3::Zero(), model.config(), model.main_rotor(), 0.01};
   fdm::Diagnostics diag() {
     fdm::ModelInputs in = trim.inputs;
     in.want_segments = true;
