@@ -16,7 +16,7 @@
 #     shows the pose (it renders a few frames a second under Xvfb and stalls
 #     while loading models), and compared with it (tolerances in
 #     fg_check.py: 1e-7 deg, 0.01 m, 0.001 deg, 0.01 rpm).
-#  4. A flight: pilcfd-sim flies deploy/flightgear/approach_ksfo.toml paced
+#  4. A flight: pilcfd-sim flies scenarios/approach_ksfo.toml paced
 #     at 1/4 real time (FlightGear moving through its scenery under Xvfb here
 #     stalls for seconds a frame; slower flight, more readings); FlightGear is
 #     read every 0.25 s and every reading must be one of the frames
@@ -118,12 +118,12 @@ python3 "$CHECK" poses --telnet "$TELNET_PORT" --poses "$REPO/deploy/flightgear/
 kill -TERM "$cockpit"
 wait "$cockpit" || true
 
-echo "check-flightgear.sh: 2. a flight (pilcfd-sim, deploy/flightgear/approach_ksfo.toml, paced at 1/4 real time)"
+echo "check-flightgear.sh: 2. a flight (pilcfd-sim, scenarios/approach_ksfo.toml, paced at 1/4 real time)"
 "$COCKPIT" --flightgear 127.0.0.1:"$FDM_PORT" --flightgear-rotor 127.0.0.1:"$ROTOR_PORT" \
   --ig-log "$OUT/flight_sent.csv" >"$OUT/cockpit_flight.log" 2>&1 &
 cockpit=$!
 pids+=("$cockpit")
-"$SIM" run "$REPO/deploy/flightgear/approach_ksfo.toml" --pace scaled:0.25 --out "$OUT/flight" >"$OUT/sim.log" 2>&1 &
+"$SIM" run "$REPO/scenarios/approach_ksfo.toml" --pace scaled:0.25 --out "$OUT/flight" >"$OUT/sim.log" 2>&1 &
 sim=$!
 pids+=("$sim")
 python3 "$CHECK" sample --telnet "$TELNET_PORT" --out "$OUT/flight_read.csv" --duration-s 178 \

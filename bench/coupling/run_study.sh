@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The coupling study (bench, not CI; docs/cfd_bridge.md, "Coupling study"):
-# pilcfd-coupling-bench --study on bench/coupling/hover_4ft.toml (the 4 ft
+# pilcfd-coupling-bench --study on scenarios/coupling_study_hover_4ft.toml (the 4 ft
 # benchmark grid, a fixed rotor hovering, 11,045 points searched per step),
 # every variant with the bridge and 2 solver ranks, then one longer coupled
 # run for the CPU seconds of every process. The table goes to stderr, the
@@ -12,7 +12,7 @@ set -euo pipefail
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BENCH="$REPO/build/release/cfd_cluster/pilcfd-coupling-bench"
-CASE="$REPO/bench/coupling/hover_4ft.toml"
+CASE="$REPO/scenarios/coupling_study_hover_4ft.toml"
 WORK="$REPO/build/bench/coupling"
 EXCHANGES=40
 BRUTE=8

@@ -12,7 +12,7 @@ target_compile_options(test_cfd_numerics PRIVATE $<$<CONFIG:Release>:-O3>)
 # 2-rank functional tests (MPI main from tests/mpi).
 add_executable(test_cfd_mpi mpi_test.cpp)
 target_link_libraries(test_cfd_mpi PRIVATE pilcfd::cfd_app pilcfd_mpi_gtest_main pilcfd_warnings)
-target_compile_definitions(test_cfd_mpi PRIVATE PILCFD_TEST_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases")
+target_compile_definitions(test_cfd_mpi PRIVATE PILCFD_TEST_CASES="${PROJECT_SOURCE_DIR}/scenarios/test")
 add_test(NAME cfd.mpi_two_ranks
   COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n 2 $<TARGET_FILE:test_cfd_mpi>)
 set_tests_properties(cfd.mpi_two_ranks PROPERTIES LABELS functional TIMEOUT 300
@@ -62,7 +62,7 @@ target_compile_definitions(test_cfd_exchange PRIVATE ${CFD_TEST_DEFS})
 if(PILCFD_ENABLE_NET)
   pilcfd_add_gtest(NAME test_cfd_coupled SOURCES coupled_test.cpp LIBS nlohmann_json::nlohmann_json
                    LABELS functional TIMEOUT 240)
-  target_compile_definitions(test_cfd_coupled PRIVATE PILCFD_TEST_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases"
+  target_compile_definitions(test_cfd_coupled PRIVATE PILCFD_TEST_CASES="${PROJECT_SOURCE_DIR}/scenarios/test"
     PILCFD_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}" MPIEXEC="${MPIEXEC_EXECUTABLE}"
     PILCFD_BENCH_EXE="$<TARGET_FILE:pilcfd-coupling-bench>" PILCFD_SOLVER_EXE="$<TARGET_FILE:pilcfd-cfd-solver>")
   add_dependencies(test_cfd_coupled pilcfd-coupling-bench pilcfd-cfd-bridge pilcfd-cfd-solver)

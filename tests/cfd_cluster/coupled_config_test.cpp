@@ -17,11 +17,11 @@ using pilcfd::config::ConfigError;
 namespace {
 
 std::string base_case() {
-  std::ifstream in(PILCFD_SOURCE_DIR "/tests/cfd_cluster/cases/coupled_hover_smoke.toml");
+  std::ifstream in(PILCFD_SOURCE_DIR "/scenarios/test/coupled_hover_smoke.toml");
   std::stringstream s;
   s << in.rdbuf();
   std::string t = s.str();
-  const std::string rel = "\"../../../data/uh60a\"";
+  const std::string rel = "\"../../data/uh60a\"";
   t.replace(t.find(rel), rel.size(), "\"" PILCFD_SOURCE_DIR "/data/uh60a\"");
   return t;
 }
