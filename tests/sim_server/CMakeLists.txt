@@ -24,3 +24,4 @@ pilcfd_add_gtest(NAME test_sim_cli
   LABELS regression TIMEOUT 300)
 target_compile_definitions(test_sim_cli PRIVATE ${PILCFD_FDM_TEST_DEFS})
 add_dependencies(test_sim_cli pilcfd-sim)
+add_subdirectory(launcher)

@@ -15,20 +15,3 @@ pilcfd_add_gtest(NAME test_coupled_loop SOURCES coupled_loop_test.cpp
 target_compile_definitions(test_coupled_loop PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PILCFD_SIM="$<TARGET_FILE:pilcfd-sim>" PILCFD_CFD_STANDIN="$<TARGET_FILE:cfd_standin>")
 add_dependencies(test_coupled_loop pilcfd-sim cfd_standin)
-
-# Through the launcher: the whole coupled topology (sim, bridge, 2 solver
-# ranks), and one-way (the launcher makes the ship smoke airwake with the
-# CFD on one rank, then the sim flies on it alone).
-if(TARGET pilcfd)
-  foreach(e2e IN ITEMS coupling_end_to_end:end_to_end_test.cpp:600 oneway_end_to_end:oneway_end_to_end_test.cpp:300)
-    string(REPLACE ":" ";" parts ${e2e})
-    list(GET parts 0 name)
-    list(GET parts 1 source)
-    list(GET parts 2 timeout)
-    pilcfd_add_gtest(NAME test_${name} SOURCES ${source}
-      LIBS nlohmann_json::nlohmann_json LABELS functional TIMEOUT ${timeout})
-    target_compile_definitions(test_${name} PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      PILCFD_LAUNCHER="$<TARGET_FILE:pilcfd>")
-    add_dependencies(test_${name} pilcfd)
-  endforeach()
-endif()
