@@ -1,8 +1,12 @@
-# The launcher's tests: `pilcfd run` end to end (functional). The whole
-# coupled topology (sim, bridge, 2 solver ranks), and one-way (the launcher
-# makes the ship smoke airwake with the CFD on one rank, then the sim flies
-# on it alone).
+# The launcher's tests (functional: they run `pilcfd`). Its checks before
+# anything starts; end to end, the whole coupled topology (sim, bridge, 2
+# solver ranks), and one-way (the launcher makes the ship smoke airwake with
+# the CFD on one rank, then the sim flies on it alone).
 if(TARGET pilcfd)
+  pilcfd_add_gtest(NAME test_launcher_checks SOURCES checks_test.cpp LABELS functional TIMEOUT 60)
+  target_compile_definitions(test_launcher_checks PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PILCFD_LAUNCHER="$<TARGET_FILE:pilcfd>")
+  add_dependencies(test_launcher_checks pilcfd)
   foreach(e2e IN ITEMS coupling_end_to_end:end_to_end_test.cpp:600 oneway_end_to_end:oneway_end_to_end_test.cpp:300)
     string(REPLACE ":" ";" parts ${e2e})
     list(GET parts 0 name)
