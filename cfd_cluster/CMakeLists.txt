@@ -7,7 +7,8 @@
 #   validation/ pilcfd-ground-effect and the validation script
 #   parallel/  MPI decomposition and halo exchange
 #   io/        checkpoint, VTK, slices, HDF5 airwake database
-#   app/       scenario parsing, the executable's main()
+#   config/    the CFD half of a scenario file (case reader, no MPI, hypre or HDF5)
+#   app/       the executable's main()
 #   run/       the solver run: set-up, advance, CFL policy, diagnostics, report
 #   exchange/  one coupling exchange and its reply, plain (no MPI, no DDS)
 #   mpmd/      the MPMD job and the MPI links between bridge and manager
@@ -54,15 +55,19 @@ add_library(pilcfd_cfd_io STATIC io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/a
 add_library(pilcfd::cfd_io ALIAS pilcfd_cfd_io)
 target_link_libraries(pilcfd_cfd_io PUBLIC pilcfd_cfd_parallel PRIVATE HDF5::HDF5 pilcfd_warnings)
 
-add_library(pilcfd_cfd_app STATIC app/case_config.cpp)
-add_library(pilcfd::cfd_app ALIAS pilcfd_cfd_app)
-target_link_libraries(pilcfd_cfd_app PUBLIC pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
+# The case reader: what the launcher links to check a scenario's CFD half,
+# so it depends only on common/ and the plain solver library (the types it
+# fills, the grid axes, the primitives' and the disk's checks), not on MPI,
+# hypre or HDF5.
+add_library(pilcfd_cfd_config STATIC config/case_config.cpp)
+add_library(pilcfd::cfd_config ALIAS pilcfd_cfd_config)
+target_link_libraries(pilcfd_cfd_config PUBLIC pilcfd_cfd_core pilcfd::common PRIVATE pilcfd_warnings)
 
 # The solver run (standalone and coupled): set-up, advance, the CFL policy,
 # diagnostics, statistics and the report.
 add_library(pilcfd_cfd_run STATIC run/solver_run.cpp run/set_up.cpp run/cfl_policy.cpp run/diagnostics.cpp run/run_statistics.cpp)
 add_library(pilcfd::cfd_run ALIAS pilcfd_cfd_run)
-target_link_libraries(pilcfd_cfd_run PUBLIC pilcfd_cfd_app pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
+target_link_libraries(pilcfd_cfd_run PUBLIC pilcfd_cfd_config pilcfd_cfd_io nlohmann_json::nlohmann_json PRIVATE pilcfd_warnings)
 
 # The exchange: plain (common and the sources' plain types; no MPI or DDS on
 # its include path, so an #include of either fails to build).
@@ -87,12 +92,12 @@ target_link_libraries(pilcfd-cfd-solver PRIVATE pilcfd_cfd_coupled CLI11::CLI11 
 # stand-in for the flight model; the coupling study).
 if(PILCFD_ENABLE_NET)
   add_library(pilcfd_cfd_bridge STATIC bridge/bridge_node.cpp)
-  target_link_libraries(pilcfd_cfd_bridge PUBLIC pilcfd_cfd_app pilcfd_cfd_mpmd pilcfd::net PRIVATE pilcfd_warnings)
+  target_link_libraries(pilcfd_cfd_bridge PUBLIC pilcfd_cfd_config pilcfd_cfd_mpmd pilcfd::net PRIVATE pilcfd_warnings)
   add_executable(pilcfd-cfd-bridge bridge/main.cpp)
   target_link_libraries(pilcfd-cfd-bridge PRIVATE pilcfd_cfd_bridge CLI11::CLI11 pilcfd_warnings)
 
   add_library(pilcfd_cfd_coupling_bench STATIC coupling_bench/standin.cpp coupling_bench/job.cpp coupling_bench/bench.cpp)
-  target_link_libraries(pilcfd_cfd_coupling_bench PUBLIC pilcfd_cfd_app pilcfd_cfd_exchange pilcfd::net
+  target_link_libraries(pilcfd_cfd_coupling_bench PUBLIC pilcfd_cfd_config pilcfd_cfd_exchange pilcfd::net
     PRIVATE pilcfd_warnings)
   add_executable(pilcfd-coupling-bench coupling_bench/coupling_bench.cpp)
   target_link_libraries(pilcfd-coupling-bench PRIVATE pilcfd_cfd_coupling_bench CLI11::CLI11 pilcfd_warnings)

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "coupled/coupled_solver.hpp"
 #include "exchange/freed_memory.hpp"
 #include "mpmd/mpmd.hpp"

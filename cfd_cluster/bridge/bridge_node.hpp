@@ -39,7 +39,7 @@
 
 #include <filesystem>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "mpmd/mpmd.hpp"
 
 namespace pilcfd::cfd {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "coupling_bench/job.hpp"
 #include "coupling_bench/standin.hpp"
 #include "pilcfd/common/percentile.hpp"

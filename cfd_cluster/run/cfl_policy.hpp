@@ -9,7 +9,7 @@
 #include <array>
 #include <filesystem>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 
 namespace pilcfd::cfd {
 

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "numerics/flow_solver.hpp"
 #include "numerics/phase_timer.hpp"
 

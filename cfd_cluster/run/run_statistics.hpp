@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "numerics/flow_solver.hpp"
 #include "parallel/mpi_comm.hpp"
 #include "run/wall_phase_timer.hpp"

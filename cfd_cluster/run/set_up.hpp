@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "numerics/flow_solver.hpp"
 #include "numerics/phase_timer.hpp"
 #include "parallel/mpi_comm.hpp"

@@ -2,9 +2,10 @@
 // The flight side of a scenario file (scenarios.md): aircraft and loading,
 // environment, initial condition, phases, controller and trajectory,
 // disturbances, outputs and the scenario's own pass/fail checks. Units are
-// in the key names; everything here is SI. Sections owned by the CFD side
-// ([cfd], [geometry], [sources]) are left to pilcfd-cfd-solver, which checks
-// them strictly itself.
+// in the key names; everything here is SI. What the CFD side owns
+// ([cfd], [geometry], [sources] and its [environment] keys; the table in
+// pilcfd/common/scenario_sections.hpp) is left to its reader
+// (cfd_cluster/config/case_config.hpp), which checks it strictly.
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -116,6 +117,18 @@ struct LoadOptions {
 // Reads and checks a scenario file; throws pilcfd::config::ConfigError naming
 // the file, the key and the allowed range.
 Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// What a command adds to a scenario file for one run.
+struct RunChoices {
+  bool paced = false;                         // realtime or scaled:F (not lockstep)
+  std::optional<double> rotor_height_over_R;  // --rotor-height-over-R: overrides initial.height_ft
+};
+
+// The check of a scenario against a run's choices that pilcfd-sim run and
+// pilcfd run share (docs/launcher.md, "Checks"): applies the rotor height
+// (it needs the ground) and refuses a piloted scenario at lockstep pace (a
+// pilot cannot fly it). Throws config::ConfigError naming the file.
+void apply_run_choices(Scenario& sc, const RunChoices& choices);
 
 // The command that writes a one-way scenario's airwake database from its
 // airwake_case (for messages; the launcher runs the same).

@@ -20,11 +20,11 @@ add_library(pilcfd_test_hypre_poisson STATIC parallel/hypre_poisson.cpp)
 target_include_directories(pilcfd_test_hypre_poisson PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pilcfd_test_hypre_poisson PUBLIC pilcfd::cfd_parallel HYPRE::HYPRE PRIVATE pilcfd_warnings)
 
-pilcfd_add_gtest(NAME test_cfd_config SOURCES config_test.cpp LIBS pilcfd::cfd_app LABELS unit)
+pilcfd_add_gtest(NAME test_cfd_config SOURCES config_test.cpp LIBS pilcfd::cfd_config LABELS unit)
 target_compile_definitions(test_cfd_config PRIVATE ${CFD_TEST_DEFS})
 
 # The source-point file reader and the case that names such a file.
-pilcfd_add_gtest(NAME test_cfd_source_file SOURCES source_file_test.cpp LIBS pilcfd::cfd_app LABELS unit)
+pilcfd_add_gtest(NAME test_cfd_source_file SOURCES source_file_test.cpp LIBS pilcfd::cfd_config LABELS unit)
 
 # The search (three methods select the same cells) and the cloud-in-cell
 # deposition (conservation, continuity, the momentum equation).

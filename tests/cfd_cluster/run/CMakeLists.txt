@@ -1,5 +1,5 @@
 # The solver run (cfd_cluster/run/) through the executable and on 2 ranks.
-set(CFD_TEST_CASES ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
+set(CFD_TEST_CASES ${PROJECT_SOURCE_DIR}/scenarios/test)
 
 # 2-rank functional tests (MPI main from tests/mpi): 1 and 2 ranks agree,
 # restart reproduces an uninterrupted run, multigrid against hypre.
@@ -20,7 +20,7 @@ set_tests_properties(cfd.solver_smoke_2ranks PROPERTIES LABELS regression TIMEOU
   PASS_REGULAR_EXPRESSION "\"disk_velocity_over_vh\""
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 add_test(NAME cfd.solver_refuses_bad_case
-  COMMAND $<TARGET_FILE:pilcfd-cfd-solver> --case ${CFD_TEST_CASES}/bad_unknown_key.toml)
+  COMMAND $<TARGET_FILE:pilcfd-cfd-solver> --case ${CMAKE_CURRENT_SOURCE_DIR}/../cases/bad_unknown_key.toml)
 set_tests_properties(cfd.solver_refuses_bad_case PROPERTIES LABELS functional TIMEOUT 60
   PASS_REGULAR_EXPRESSION "refused: .*cfd.numerics.dt_seconds")
 

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "app/case_config.hpp"
+#include "config/case_config.hpp"
 #include "run/solver_run.hpp"
 #include "geometry/primitives.hpp"
 #include "hypre_poisson.hpp"
