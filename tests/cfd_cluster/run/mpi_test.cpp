@@ -12,7 +12,7 @@
 #include "config/case_config.hpp"
 #include "run/solver_run.hpp"
 #include "geometry/primitives.hpp"
-#include "hypre_poisson.hpp"
+#include "parallel/hypre_poisson.hpp"  // tests/cfd_cluster/parallel/: test support
 #include "io/checkpoint.hpp"
 #include "parallel/mpi_comm.hpp"
 #include "sources/sampler.hpp"
