@@ -32,8 +32,8 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 cd "$REPO"
-MONITOR="$BUILD/net/monitor/pilcfd-monitor"
-LOAD="$BUILD/net/monitor/pilcfd-monitor-load"
+MONITOR="$BUILD/monitor/pilcfd-monitor"
+LOAD="$BUILD/monitor/pilcfd-monitor-load"
 [[ -x "$MONITOR" && -x "$LOAD" ]] || die "$MONITOR or $LOAD not found: build first (cmake --build --preset release)"
 [[ "$DURATION" =~ ^[0-9]+$ && "$DURATION" -ge 5 ]] || die "--duration-s must be an integer >= 5"
 mkdir -p "$WORK"

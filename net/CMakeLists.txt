@@ -3,7 +3,7 @@
 #                  executables and node loops do)
 #   pilcfd_net     the C++ layer over Cyclone DDS's C API
 #   pilcfd_udp     UDP endpoints and Clock-driven timers on Boost.Asio (cockpit bridge)
-#   monitor/      pilcfd-monitor and its metrics library
+# pilcfd-monitor, an application over this layer, has its own folder (monitor/).
 add_library(pilcfd_timing STATIC src/clock.cpp src/histogram.cpp)
 add_library(pilcfd::timing ALIAS pilcfd_timing)
 target_include_directories(pilcfd_timing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -32,4 +32,3 @@ target_link_libraries(pilcfd_udp PUBLIC pilcfd::timing Boost::headers Threads::T
 target_compile_definitions(pilcfd_udp PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
 add_subdirectory(bench)
-add_subdirectory(monitor)

@@ -20,7 +20,7 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(mpi)
-foreach(component NET:net SIM:sim_server CFD:cfd_cluster COCKPIT:cockpit_bridge)
+foreach(component NET:net NET:monitor SIM:sim_server CFD:cfd_cluster COCKPIT:cockpit_bridge)
   string(REPLACE ":" ";" pair ${component})
   list(GET pair 0 option)
   list(GET pair 1 dir)

@@ -11,4 +11,3 @@ target_compile_definitions(test_net_functional PRIVATE PILCFD_NET_PEER="$<TARGET
 add_dependencies(test_net_functional net_peer)
 
 pilcfd_add_gtest(NAME test_net_udp SOURCES udp_test.cpp LIBS pilcfd::udp LABELS functional)
-add_subdirectory(monitor)

@@ -1,5 +1,5 @@
 #pragma once
-// The dashboard's files (net/monitor/web/), embedded at build time.
+// The dashboard's files (monitor/web/), embedded at build time.
 
 #include <cstddef>
 #include <vector>

@@ -1,4 +1,4 @@
-# net/monitor/: pilcfd-monitor.
+# monitor/: pilcfd-monitor, an application over the DDS layer (net/).
 #   pilcfd_monitor    the metrics (matching, percentiles, rates, series), the reports
 #                     (JSON, Prometheus, CSV, terminal) and the slice image; no DDS,
 #                     sockets or clocks inside (unit-tested on synthetic streams)
