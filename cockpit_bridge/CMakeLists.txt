@@ -7,8 +7,8 @@
 #                   PilotInput; AircraftState -> FlightGear / X-Plane UDP.
 add_library(pilcfd_cockpit STATIC
   inceptor/mapping.cpp inceptor/shaping.cpp inceptor/csv.cpp inceptor/pilot_script.cpp
-  inceptor/calibration.cpp
-  ig/byte_io.cpp ig/ig_frame.cpp ig/state_buffer.cpp ig/fg_native_fdm.cpp ig/fg_native_ctrls.cpp
+  inceptor/calibration.cpp inceptor/fg_native_ctrls.cpp
+  ig/byte_io.cpp ig/ig_frame.cpp ig/state_buffer.cpp ig/fg_native_fdm.cpp
   ig/fg_rotor.cpp ig/xplane_vehx.cpp ig/decode_check.cpp
   stats/percentiles.cpp)
 add_library(pilcfd::cockpit ALIAS pilcfd_cockpit)

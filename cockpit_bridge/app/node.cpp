@@ -27,7 +27,7 @@
 #include <memory>
 #include <thread>
 
-#include "ig/fg_native_ctrls.hpp"
+#include "inceptor/fg_native_ctrls.hpp"
 #include "ig/fg_native_fdm.hpp"
 #include "ig/fg_rotor.hpp"
 #include "ig/state_buffer.hpp"

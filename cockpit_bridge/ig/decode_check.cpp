@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "ig/fg_native_ctrls.hpp"
+#include "inceptor/fg_native_ctrls.hpp"
 #include "ig/fg_native_fdm.hpp"
 #include "ig/fg_rotor.hpp"
 #include "ig/xplane_vehx.hpp"

@@ -1,4 +1,4 @@
-#include "ig/fg_native_ctrls.hpp"
+#include "inceptor/fg_native_ctrls.hpp"
 
 #include <algorithm>
 #include <cmath>
