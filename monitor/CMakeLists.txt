@@ -16,7 +16,7 @@ add_library(pilcfd_monitor STATIC
 add_library(pilcfd::monitor ALIAS pilcfd_monitor)
 target_include_directories(pilcfd_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pilcfd_monitor PUBLIC pilcfd::timing nlohmann_json::nlohmann_json
-  PRIVATE PNG::PNG pilcfd_warnings)
+  PRIVATE pilcfd::common PNG::PNG pilcfd_warnings)
 
 # The dashboard's files are compiled into the executable (no install path to find).
 set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
@@ -43,12 +43,13 @@ add_custom_command(
   COMMENT "Embedding the monitor dashboard's web files"
   VERBATIM)
 
-add_executable(pilcfd-monitor app/main.cpp app/dds_feed.cpp app/http_server.cpp app/dashboard.cpp
+add_executable(pilcfd-monitor app/main.cpp app/monitor_run.cpp app/dds_feed.cpp app/http_server.cpp app/dashboard.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
 target_include_directories(pilcfd-monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
-target_link_libraries(pilcfd-monitor PRIVATE pilcfd::monitor pilcfd::net Boost::headers Threads::Threads
-  CLI11::CLI11 nlohmann_json::nlohmann_json pilcfd_warnings)
+target_link_libraries(pilcfd-monitor PRIVATE pilcfd::monitor pilcfd::net pilcfd::common Boost::headers
+  Threads::Threads CLI11::CLI11 nlohmann_json::nlohmann_json pilcfd_warnings)
 install(TARGETS pilcfd-monitor)
 
 add_executable(pilcfd-monitor-load load/monitor_load.cpp)
-target_link_libraries(pilcfd-monitor-load PRIVATE pilcfd::net CLI11::CLI11 nlohmann_json::nlohmann_json pilcfd_warnings)
+target_link_libraries(pilcfd-monitor-load PRIVATE pilcfd::net pilcfd::common CLI11::CLI11 nlohmann_json::nlohmann_json
+  pilcfd_warnings)

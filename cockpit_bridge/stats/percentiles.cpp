@@ -4,16 +4,11 @@
 #include <cmath>
 #include <numeric>
 
+#include "pilcfd/common/percentile.hpp"
+
 namespace pilcfd::cockpit {
 
-double Series::percentile(double q) const {
-  if (m_values.empty()) return 0.0;
-  std::vector<double> v = m_values;
-  auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  rank = std::clamp<std::size_t>(rank, 1, v.size());
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rank - 1), v.end());
-  return v[rank - 1];
-}
+double Series::percentile(double q) const { return stats::percentile(m_values, q); }
 
 double Series::max() const { return m_values.empty() ? 0.0 : *std::max_element(m_values.begin(), m_values.end()); }
 double Series::min() const { return m_values.empty() ? 0.0 : *std::min_element(m_values.begin(), m_values.end()); }

@@ -14,8 +14,8 @@ class Series {
  public:
   void add(double v) { m_values.push_back(v); }
   std::size_t count() const { return m_values.size(); }
-  // Nearest-rank q-quantile (0 < q <= 1): the smallest value with at least
-  // q * n values at or below it. 0 when empty.
+  // Nearest-rank q-quantile (0 < q <= 1), pilcfd::stats::percentile: the
+  // smallest value with at least q * n values at or below it. 0 when empty.
   double percentile(double q) const;
   double max() const;
   double min() const;

@@ -12,11 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
+#include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "stats/percentiles.hpp"
 
@@ -25,9 +25,6 @@ using namespace std::chrono_literals;
 using cockpit::Series;
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 nlohmann::json ms_stats(const Series& s, bool with_p95) {
   nlohmann::json j{{"count", s.count()},
@@ -51,15 +48,12 @@ int main(int argc, char** argv) {
   app.add_option("--nominal-period-ms", period_ms, "the inceptor period the jitter is measured against");
   app.add_option("--json", json_path, "write the summary here (also printed)");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  process::install_stop_signals();
 
   net::SteadyClock clock;
   net::Participant p("pilcfd-pilot-latency");
-  net::Topic<msg::PilotInput> pilot_topic(p);
-  net::Topic<msg::AircraftState> state_topic(p);
-  net::Reader<msg::PilotInput> pilot(p, pilot_topic);
-  net::Reader<msg::AircraftState> state(p, state_topic);
+  net::Subscription<msg::PilotInput> pilot(p);
+  net::Subscription<msg::AircraftState> state(p);
   net::WaitSet ws(p);
   ws.attach(pilot, 1);
   ws.attach(state, 2);
@@ -71,7 +65,7 @@ int main(int argc, char** argv) {
   net::Nanoseconds last_arrival{0};
   std::cerr << "pilcfd-pilot-latency: recording " << duration_s << " s (domain " << p.domain_id() << ")\n";
   auto end = clock.now() + std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(duration_s));
-  while (!g_stop && clock.now() < end) {
+  while (!process::stop_requested() && clock.now() < end) {
     ws.wait(100ms);
     auto now = clock.now();
     pilot.take([&](const msg::PilotInput& s) {

@@ -124,18 +124,12 @@ template <> struct RecordOf<msg::SimCommand> { using type = CommandRecord; };
 }  // namespace
 
 DdsFeed::DdsFeed(net::Participant& p)
-    : m_pilot_topic(p),
-      m_state_topic(p),
-      m_sources_topic(p),
-      m_flow_topic(p),
-      m_telemetry_topic(p),
-      m_command_topic(p),
-      m_pilot(p, m_pilot_topic, net::QosProfile::StateHistory),
-      m_state(p, m_state_topic, net::QosProfile::StateHistory),
-      m_sources(p, m_sources_topic),
-      m_flow(p, m_flow_topic),
-      m_telemetry(p, m_telemetry_topic),
-      m_command(p, m_command_topic),
+    : m_pilot(p, net::QosProfile::StateHistory),
+      m_state(p, net::QosProfile::StateHistory),
+      m_sources(p),
+      m_flow(p),
+      m_telemetry(p),
+      m_command(p),
       m_waitset(p) {
   const net::ReaderBase* readers[] = {&m_pilot, &m_state, &m_sources, &m_flow, &m_telemetry, &m_command};
   for (std::size_t i = 0; i < std::size(readers); ++i) m_waitset.attach(*readers[i], static_cast<std::intptr_t>(i));

@@ -26,18 +26,14 @@ class DdsFeed {
   template <class T>
   std::size_t drain(net::Reader<T>& reader, monitor::TopicId topic, monitor::Metrics& metrics, const net::Clock& clock);
 
-  net::Topic<msg::PilotInput> m_pilot_topic;
-  net::Topic<msg::AircraftState> m_state_topic;
-  net::Topic<msg::RotorSources> m_sources_topic;
-  net::Topic<msg::FlowSamples> m_flow_topic;
-  net::Topic<msg::Telemetry> m_telemetry_topic;
-  net::Topic<msg::SimCommand> m_command_topic;
-  net::Reader<msg::PilotInput> m_pilot;
-  net::Reader<msg::AircraftState> m_state;
-  net::Reader<msg::RotorSources> m_sources;
-  net::Reader<msg::FlowSamples> m_flow;
-  net::Reader<msg::Telemetry> m_telemetry;
-  net::Reader<msg::SimCommand> m_command;
+  // The state streams with the history profile: the monitor measures every
+  // sample's period and latency, not only the newest.
+  net::Subscription<msg::PilotInput> m_pilot;
+  net::Subscription<msg::AircraftState> m_state;
+  net::Subscription<msg::RotorSources> m_sources;
+  net::Subscription<msg::FlowSamples> m_flow;
+  net::Subscription<msg::Telemetry> m_telemetry;
+  net::Subscription<msg::SimCommand> m_command;
   net::WaitSet m_waitset;
   // Samples refused here (enum out of range), by topic.
   std::array<std::uint64_t, monitor::k_topic_count> m_refused{};

@@ -25,7 +25,6 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -33,6 +32,7 @@
 #include <set>
 #include <thread>
 
+#include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
 
 namespace {
@@ -40,9 +40,6 @@ namespace {
 using namespace pilcfd;
 using namespace std::chrono_literals;
 constexpr std::int64_t k_ms = 1'000'000;
-
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
 
 struct Options {
   double duration_s = 5.0;
@@ -213,7 +210,7 @@ int run(const Options& o) {
     bridge_telemetry.write(t, net::Nanoseconds{sim_ns});
   };
   int k = 0;
-  for (; k < n_ticks && g_stop == 0; ++k) {
+  for (; k < n_ticks && !process::stop_requested(); ++k) {
     loop.wait_next();
     const std::int64_t sim_ns = k * 10 * k_ms;
     const double t_s = static_cast<double>(sim_ns) * 1e-9;
@@ -320,8 +317,7 @@ int main(int argc, char** argv) {
   app.add_flag("--inflow-cfd", o.inflow_cfd, "states say inflow_source = CFD with 20 ms staleness");
   app.add_option("--summary", o.summary, "write the figures the monitor must report to FILE");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  process::install_stop_signals();
   try {
     return run(o);
   } catch (const std::exception& e) {

@@ -3,23 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pilcfd/common/percentile.hpp"
+
 namespace pilcfd::monitor {
-
-namespace {
-std::size_t nearest_rank_index(std::size_t n, double q) {
-  auto rank = static_cast<std::size_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(n)));
-  return std::clamp<std::size_t>(rank, 1, n) - 1;
-}
-}  // namespace
-
-std::optional<double> nearest_rank_percentile(std::vector<double>& values, double q) {
-  if (values.empty()) {
-    return std::nullopt;
-  }
-  std::size_t i = nearest_rank_index(values.size(), q);
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i), values.end());
-  return values[i];
-}
 
 bool RunDistribution::record(double value) {
   if (!std::isfinite(value) || value < 0.0) {
@@ -58,7 +44,7 @@ std::optional<double> RunDistribution::percentile(double q) const {
     return m_histogram.percentile(q) * 1e3;
   }
   settle();
-  return m_sorted[nearest_rank_index(m_sorted.size(), q)];
+  return m_sorted[stats::nearest_rank_index(m_sorted.size(), q)];
 }
 
 std::optional<double> RunDistribution::max() const {
@@ -87,7 +73,7 @@ std::optional<double> RecentDistribution::percentile(std::int64_t now_ns, double
   for (const auto& [t, v] : m_values) {
     m_scratch.push_back(v);
   }
-  return nearest_rank_percentile(m_scratch, q);
+  return stats::percentile_in_place(m_scratch, q);
 }
 
 std::size_t RecentDistribution::count(std::int64_t now_ns) {

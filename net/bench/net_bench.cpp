@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "pilcfd/common/percentile.hpp"
+#include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
 
 using namespace pilcfd;
@@ -30,9 +32,6 @@ namespace {
 // Sends of one round trip before the bench gives up (best-effort topics may
 // drop a sample).
 constexpr int kSends = 4;
-// Set by SIGTERM in an echo process.
-volatile std::sig_atomic_t g_stop = 0;
-
 
 constexpr std::size_t k_large_points = 11000;
 constexpr std::size_t k_large_queries = 600;
@@ -84,15 +83,14 @@ struct Stats {
   std::size_t n = 0;
 };
 
-Stats stats_of(std::vector<double> us) {
+// Nearest-rank percentiles (pilcfd::stats), the definition every pilcfd figure uses.
+Stats stats_of(const std::vector<double>& us) {
   Stats s;
   s.n = us.size();
   if (us.empty()) return s;
-  std::sort(us.begin(), us.end());
-  auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
-  s.p50_us = at(0.50);
-  s.p99_us = at(0.99);
-  s.max_us = us.back();
+  s.p50_us = stats::percentile(us, 0.50);
+  s.p99_us = stats::percentile(us, 0.99);
+  s.max_us = *std::max_element(us.begin(), us.end());
   return s;
 }
 
@@ -166,7 +164,7 @@ void net_echo(net::Participant& p, const std::string& c, std::size_t count) {
   net::Writer<T> writer(p, pong, clock);
   std::size_t echoed = 0;
   auto idle = clock.now();
-  while (echoed < count && !g_stop && clock.now() - idle < 10s) {
+  while (echoed < count && !process::stop_requested() && clock.now() - idle < 10s) {
     if (!reader.wait(100ms)) continue;
     echoed += reader.take([&](const T& s) { writer.forward(s); });
     idle = clock.now();
@@ -260,7 +258,7 @@ void raw_echo(const std::string& c, std::size_t count, unsigned domain) {
   RawEntities e = raw_create<T>(false, c, domain);
   std::size_t echoed = 0;
   dds_time_t idle = dds_time();
-  while (echoed < count && !g_stop && dds_time() - idle < DDS_SECS(10)) {
+  while (echoed < count && !process::stop_requested() && dds_time() - idle < DDS_SECS(10)) {
     dds_attach_t xs[1];
     if (dds_waitset_wait(e.waitset, xs, 1, DDS_MSECS(100)) <= 0) continue;
     idle = dds_time();
@@ -306,7 +304,7 @@ std::size_t iterations_for(const std::string& c, std::size_t small, std::size_t 
 }
 
 int run_echo(const std::string& c, bool raw, std::size_t count) {
-  std::signal(SIGTERM, [](int) { g_stop = 1; });
+  process::install_stop_signals({SIGTERM});  // the parent ends an echo process with SIGTERM
   net::Participant p("pilcfd-net-bench/echo");  // sets up the domain configuration for raw too
   dispatch(c, [&](auto tag) {
     using T = decltype(tag);

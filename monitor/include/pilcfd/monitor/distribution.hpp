@@ -2,9 +2,10 @@
 // Distributions of measured values (latencies, periods, staleness) with
 // exact percentiles.
 //
-// Percentile definition (both classes): nearest rank. For n values sorted
-// ascending, the q-percentile is the value of rank ceil(q * n) (1-based,
-// at least 1): p50 of 1..100 is 50, p99 is 99, the maximum is rank n.
+// Percentile definition (both classes): nearest rank, pilcfd::stats's one
+// (common/include/pilcfd/common/percentile.hpp): for n values sorted
+// ascending, the value of rank ceil(q * n) (1-based, at least 1): p50 of
+// 1..100 is 50, p99 is 99, the maximum is rank n.
 //
 // RunDistribution keeps every value of the run (up to k_exact_cap, about
 // 2.9 hours of a 100 Hz stream, 8 MB), so the summary's percentiles are
@@ -25,9 +26,6 @@
 #include "pilcfd/net/histogram.hpp"
 
 namespace pilcfd::monitor {
-
-// The nearest-rank q-percentile of `values` (reorders them); nullopt when empty.
-std::optional<double> nearest_rank_percentile(std::vector<double>& values, double q);
 
 class RunDistribution {
  public:
