@@ -4,7 +4,8 @@ file(READ ${PROJECT_SOURCE_DIR}/data/cockpit/virtual_inceptor.toml PILCFD_VIRTUA
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/cockpit/virtual_inceptor.toml)
 configure_file(virtual_mapping.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/virtual_mapping.cpp @ONLY)
 
-add_executable(pilcfd-cockpit main.cpp node.cpp calibrate.cpp sdl_inceptor.cpp
+add_executable(pilcfd-cockpit main.cpp node.cpp inceptor_source.cpp ig_outputs.cpp phase_lock.cpp calibrate.cpp
+  sdl_inceptor.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/virtual_mapping.cpp)
 target_include_directories(pilcfd-cockpit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pilcfd-cockpit PRIVATE pilcfd::cockpit pilcfd::net pilcfd::udp SDL2::SDL2

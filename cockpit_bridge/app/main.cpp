@@ -1,6 +1,7 @@
 // pilcfd-cockpit: the cockpit / image-generator bridge. Thin: the command
-// line here, the node in node.cpp, calibration in calibrate.cpp, everything
-// that computes in the pilcfd_cockpit library.
+// line here, the node in node.cpp (with its parts: inceptor_source,
+// ig_outputs, phase_lock), calibration in calibrate.cpp, everything that
+// computes in the pilcfd_cockpit library.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>

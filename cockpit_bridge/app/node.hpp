@@ -1,5 +1,35 @@
 #pragma once
-// pilcfd-cockpit's run mode: the cockpit node.
+// pilcfd-cockpit's run mode: the cockpit node. It wires three parts, each in
+// its own file, to DDS and to one Boost.Asio io_context on the main thread:
+//   InceptorSource         SDL device, pilot script or FlightGear's controls
+//                          stream -> one inceptor sample a tick
+//   ImageGeneratorOutputs  AircraftState -> FlightGear / X-Plane over UDP, and
+//                          the frame log
+//   PhaseLock              the 20 ms schedule moved to sample just before the
+//                          flight model publishes a state
+//
+// What the node does, each piece when it is due (all on the io_context
+// thread but the DDS read, so none of it needs a lock):
+//   1 inceptor tick, every 20 ms on absolute deadlines (net::AsioPeriodicTimer):
+//       a. sample the inceptor (script -> virtual joystick, SDL update and
+//          hot-plug events, read, map and shape; or FlightGear's newest packet)
+//       b. write PilotInput with its sample time, stamped with the newest
+//          state's sim time
+//       c. the sample period into the Telemetry step histogram (SDL only:
+//          FlightGear's sample time is its packet's arrival)
+//       d. the phase lock: move the schedule if it is off the wanted phase
+//   2 state: AircraftState is taken on a second thread that sleeps on a DDS
+//       WaitSet and posts each state to the io_context (readers never call
+//       back into the loop); there, in order: the phase lock's estimate, the
+//       image generators' state buffer, the newest sim time, the count
+//   3 image-generator tick, per output at its own rate: the state a fixed
+//       delay behind the clock, interpolated, encoded and sent
+//   4 telemetry tick, every 100 ms (a Telemetry sample every 0.5 s): the
+//       counters of every part
+//   5 stop, at SIGINT / SIGTERM (an Asio signal_set) or --duration-s: every
+//       timer stopped, the reader thread joined, a last Telemetry, a summary
+//       line on stdout
+// Every wait sleeps: Asio's epoll, the WaitSet, nothing polls.
 
 #include <optional>
 #include <string>
