@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <utility>  // before Asio: C++20 coroutine support in Boost 1.74 needs it
+#include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "child_process.hpp"
@@ -154,8 +156,9 @@ TEST(CockpitNode, VirtualJoystickSamplesArriveMappedShapedEvery20ms) {
                                   "3.5,-1,-0.8,1,0.6,0\n");
   net::SteadyClock clock;
   net::Participant p("pilcfd-test-sim");
-  net::Topic<msg::PilotInput> topic(p);
-  net::Reader<msg::PilotInput> reader(p, topic);
+  // The history profile (64 samples, 1.28 s of PilotInput): this reader sees
+  // every sample written, not only the newest.
+  net::Subscription<msg::PilotInput> reader(p, net::QosProfile::StateHistory);
   auto cockpit = cockpit_for(5.0, {"--mapping", mapping, "--pilot-script", script});
   ASSERT_TRUE(cockpit.wait_for_line("pilcfd-cockpit: ready", 30s)) << cockpit.output();
   ASSERT_TRUE(reader.wait_for_writers(1, 10s));
@@ -195,21 +198,25 @@ TEST(CockpitNode, VirtualJoystickSamplesArriveMappedShapedEvery20ms) {
   EXPECT_GE(count[2], 30);
   EXPECT_EQ(freeze_requests, 1) << "a mode request goes out once, on the press";
 
-  // Period over the last 100 samples written: 20 ms +-25 %, both by the
-  // inceptor sample times and by arrival here. (The state-stream QoS keeps
-  // the newest sample only; a reader that is late by a period on this busy
-  // machine can miss one, so periods are per sequence number written.)
+  // Period over the last 100 samples written, by the inceptor sample times
+  // and by arrival here. The history reader loses nothing short of a 1.28 s
+  // stall, so every sample written is received.
   ASSERT_GE(samples.size(), 101u);
-  std::size_t b = samples.size() - 1, a = b;
-  while (a > 0 && samples[b].second.header.sequence_number - samples[a].second.header.sequence_number < 100) --a;
+  std::size_t b = samples.size() - 1, a = b - 100;
   auto written = static_cast<double>(samples[b].second.header.sequence_number - samples[a].second.header.sequence_number);
-  EXPECT_GE(static_cast<double>(b - a), 0.5 * written) << "most samples are received";
+  EXPECT_EQ(written, 100.0) << "every sample written is received";
   double by_sample_ms =
       static_cast<double>(samples[b].second.inceptor_sample_time_ns - samples[a].second.inceptor_sample_time_ns) /
       written / 1e6;
   double by_arrival_ms = std::chrono::duration<double, std::milli>(samples[b].first - samples[a].first).count() / written;
-  EXPECT_NEAR(by_sample_ms, 20.0, 5.0);
-  EXPECT_NEAR(by_arrival_ms, 20.0, 5.0);
+  // The ticks are on absolute 20 ms deadlines: the mean period over 100 of
+  // them is off 20 ms only by the difference of the two end samples'
+  // wake-up lateness / 100, and by 20 ms / 100 for each tick skipped (a
+  // wake-up 40 ms late). +-1 ms allows 100 ms of those in the 2 s on the
+  // shared 2-core CI machine; by arrival, the test's own wake-ups add as
+  // much again: +-2 ms.
+  EXPECT_NEAR(by_sample_ms, 20.0, 1.0);
+  EXPECT_NEAR(by_arrival_ms, 20.0, 2.0);
   // The sample time is on the header's clock, shortly before the write.
   for (const auto& [at, s] : samples) {
     EXPECT_LE(s.inceptor_sample_time_ns, s.header.source_wall_time_ns);
@@ -301,9 +308,16 @@ TEST(CockpitNode, ImageGeneratorStreamsDecodeAndInterpolateOverLoopback) {
                                    xp.where(), "--ig-rate-hz", "50"});
   ASSERT_TRUE(cockpit.wait_for_line("pilcfd-cockpit: ready", 30s)) << cockpit.output();
   ASSERT_TRUE(writer.wait_for_readers(1, 10s));
+  // The receivers run on their own thread, so each packet's arrival time is
+  // when it came (the loop below sleeps between states).
+  auto work = boost::asio::make_work_guard(io);
+  std::thread receiving([&] { io.run(); });
 
   // A climbing, rolling flight at 100 Hz: latitude, longitude and altitude
   // linear in time, roll angle 0.1 rad/s about the body x axis, heading 30 deg.
+  // Each state's header carries the wall time of its 10 ms slot, t0 + 10 k ms
+  // (as the sim stamps a step), so the bridge's time base is exact whenever
+  // this loop writes: a state written late only arrives late.
   const double lat0 = 37.0, dlat = 1e-5, lon0 = -122.0, dlon = 2e-5, alt0 = 100.0, dalt = 2.0, roll_rate = 0.1;
   const double heading = u::deg_to_rad(30.0), omega = 27.0;
   net::PeriodicLoop loop(clock, 10ms);
@@ -329,16 +343,20 @@ TEST(CockpitNode, ImageGeneratorStreamsDecodeAndInterpolateOverLoopback) {
     s.body_rates_radps[0] = roll_rate;
     s.rotor_speed_radps = omega;
     s.phase = pilcfd_msg_PHASE_FREE_FLIGHT;
-    writer.write(s, net::Nanoseconds{static_cast<std::int64_t>(k) * 10'000'000});
-    io.poll();
+    const std::int64_t slot_ns = static_cast<std::int64_t>(k) * 10'000'000;
+    s.header = msg::Header{static_cast<std::uint64_t>(k + 1), slot_ns, t0.count() + slot_ns, p.source_id()};
+    writer.forward(s);
   }
   const double t_last = (k - 1) * 0.01;
   const auto stop_at = clock.now();
-  io.run_for(500ms);  // the stream has stopped: the bridge holds the last state
+  std::this_thread::sleep_for(500ms);  // the stream has stopped: the bridge holds the last state
+  work.reset();
+  io.stop();
+  receiving.join();
   EXPECT_EQ(cockpit.wait_exit(10s), 0) << cockpit.output();
 
   // FlightGear: every packet decodes and lies on the flight at one time t*;
-  // it arrives about the render delay (20 ms) after the state of t* was sent.
+  // it arrives the render delay (20 ms) and a little after t0 + t*.
   ASSERT_GT(fg.packets.size(), 100u);
   int held = 0;
   for (const auto& [at, bytes] : fg.packets) {
@@ -354,16 +372,24 @@ TEST(CockpitNode, ImageGeneratorStreamsDecodeAndInterpolateOverLoopback) {
       EXPECT_NEAR(ts, t_last, 1e-6) << "after the stream stops the newest state is held, not extrapolated";
       ++held;
     } else if (at < stop_at && at > t0 + 60ms) {  // (the first frames clamp to the first state)
-      // Sent at t0 + ts (+ a little); rendered 20 ms later; a loose window for a busy machine.
+      // The bridge renders its clock minus 20 ms on the states' header times,
+      // so the frame shows the flight at t0 + ts = the send time - 20 ms: the
+      // lag to its arrival here is 20 ms plus the send and the receive
+      // (microseconds on loopback), never less. Up to 20 ms more is one
+      // wake-up delay on the shared 2-core CI machine: of the receiving
+      // thread here, or of a state's delivery to the bridge (a state more
+      // than 10 ms late makes the bridge hold the newest one it has).
       double lag_ms = std::chrono::duration<double, std::milli>(at - t0).count() - ts * 1e3;
-      EXPECT_GT(lag_ms, 15.0);
-      EXPECT_LT(lag_ms, 80.0);
+      EXPECT_GE(lag_ms, 19.99);
+      EXPECT_LT(lag_ms, 40.0);
     }
   }
   EXPECT_GE(held, 10);
-  // Rate: 50 Hz within 20 % over the streaming time.
+  // Rate over the 3.5 s of packets: 50 Hz on absolute deadlines, off only by
+  // the end packets' wake-up delays (20 ms each: 1.2 % together) and 0.6 %
+  // per tick skipped (a wake-up 40 ms late); 5 % allows several of those.
   double stream_s = std::chrono::duration<double>(fg.packets.back().first - fg.packets.front().first).count();
-  EXPECT_NEAR(static_cast<double>(fg.packets.size() - 1) / stream_s, 50.0, 10.0);
+  EXPECT_NEAR(static_cast<double>(fg.packets.size() - 1) / stream_s, 50.0, 2.5);
 
   ASSERT_GT(xp.packets.size(), 100u);
   for (const auto& [at, bytes] : xp.packets) {

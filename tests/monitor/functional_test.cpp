@@ -52,9 +52,15 @@ TEST_F(MonitorOverDds, ReportsTheScriptedFiguresOnMetricsAndInTheSummary) {
   EXPECT_DOUBLE_EQ(*test::prom_value(metrics, "pilcfd_process_real_time_factor{process=\"pilcfd-sim\"}"), 0.97);
   EXPECT_DOUBLE_EQ(*test::prom_value(metrics, "pilcfd_process_real_time_factor{process=\"pilcfd-cfd-bridge\"}"), 0.9);
   EXPECT_DOUBLE_EQ(*test::prom_value(metrics, "pilcfd_monitor_topic_has_data{topic=\"PilotInput\"}"), 1.0);
-  // Rates: loose bounds (a busy 2-core machine delays the load's ticks and the monitor's takes).
-  EXPECT_NEAR(*test::prom_value(metrics, "pilcfd_monitor_message_rate_hz{topic=\"AircraftState\"}"), 90.0, 40.0);
-  EXPECT_NEAR(*test::prom_value(metrics, "pilcfd_monitor_message_rate_hz{topic=\"RotorSources\"}"), 45.0, 20.0);
+  // Rates: (n - 1) / (t_n - t_1) over the samples received so far (at least
+  // 2 s of them). The load writes states every 10 ms and RotorSources every
+  // 20 ms on absolute deadlines (catching up after a stall) and the
+  // monitor's readers keep 64 states / 4 exchanges, so the rates are 100 and
+  // 50 Hz but for the stamps of the window's end samples: +-8 % allows them
+  // 160 ms off their schedule, a stall of the load or the monitor on the
+  // shared 2-core CI machine.
+  EXPECT_NEAR(*test::prom_value(metrics, "pilcfd_monitor_message_rate_hz{topic=\"AircraftState\"}"), 100.0, 8.0);
+  EXPECT_NEAR(*test::prom_value(metrics, "pilcfd_monitor_message_rate_hz{topic=\"RotorSources\"}"), 50.0, 4.0);
   EXPECT_NEAR(*test::prom_value(metrics, "pilcfd_aircraft_cfd_staleness_seconds"), 0.02, 1e-12);
 
   EXPECT_EQ(load.wait_exit(30s), 0) << load.output();
@@ -62,8 +68,8 @@ TEST_F(MonitorOverDds, ReportsTheScriptedFiguresOnMetricsAndInTheSummary) {
   const auto s = test::read_json(dir / "monitor.json");
   const auto e = test::read_json(dir / "expected.json");
   EXPECT_EQ(s["exit_reason"], "the sim's AircraftState says PHASE_ENDED");
-  // Besides the scripted gaps, a busy machine makes the monitor miss samples
-  // (state streams are keep-last 1; the exchange readers keep 4): those make
+  // Besides the scripted gaps, a busy machine can make the monitor miss
+  // samples (its state readers keep 64, the exchange readers 4): those make
   // some inputs unmatched and some counts short, by amounts bounded by the
   // gaps it reports. The percentiles must stay exact.
   const std::uint64_t lost_states = topic_gaps(s, "AircraftState") - e["aircraft_state_rejected"].get<std::uint64_t>();
@@ -109,9 +115,11 @@ TEST_F(MonitorOverDds, ReportsTheScriptedFiguresOnMetricsAndInTheSummary) {
   for (const auto& [topic, n] : s["sequence_gaps_by_topic"].items()) gaps += n.get<std::uint64_t>();
   EXPECT_EQ(s["sequence_gaps"].get<std::uint64_t>(), gaps);
   EXPECT_GE(gaps, 5u);  // 3 inputs never sent, 2 states rejected
-  // Real-time factors from header sim time against the monitor's receive clock.
-  EXPECT_NEAR(s["real_time_factor"].get<double>(), 1.0, 0.15);
-  EXPECT_NEAR(s["coupled_real_time_factor"].get<double>(), 1.0, 0.15);
+  // Real-time factors from header sim time against the monitor's receive
+  // clock over the 4 s run: 1 but for the receive stamps of the first and
+  // last samples; +-0.05 allows them 200 ms off (a stall, as for the rates).
+  EXPECT_NEAR(s["real_time_factor"].get<double>(), 1.0, 0.05);
+  EXPECT_NEAR(s["coupled_real_time_factor"].get<double>(), 1.0, 0.05);
   EXPECT_NEAR(s["real_time_factor_by_process"]["pilcfd-sim"].get<double>(), 0.97, 1e-9);
   EXPECT_NEAR(s["cfd_staleness_ms"]["p99"].get<double>(), 20.0, 1e-9);
   EXPECT_EQ(s["commands"]["run"], 1);
@@ -185,7 +193,10 @@ TEST_F(MonitorOverDds, ExitOnEndFollowsTheSimsStopCommand) {
   EXPECT_EQ(s["exit_reason"], "SimCommand CMD_STOP for * (scenario ended)");
   EXPECT_EQ(s["commands"]["run"], 1);
   EXPECT_EQ(s["commands"]["stop"], 1);
-  EXPECT_GE(s["topics"]["AircraftState"]["received"].get<int>(), 75);  // 150 sent
+  // 150 sent after the monitor's reader matched; its 64-state history loses
+  // none short of a 0.64 s stall, and one lost between others is a gap.
+  EXPECT_EQ(s["topics"]["AircraftState"]["received"].get<int>() + s["sequence_gaps_by_topic"]["AircraftState"].get<int>(),
+            150);
   std::filesystem::remove_all(dir);
 }
 

@@ -5,6 +5,9 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include <thread>
+#include <vector>
+
 #include "pilcfd/net/udp.hpp"
 
 using namespace pilcfd;
@@ -70,22 +73,37 @@ TEST(AsioTimer, SteppedClockTicksAtExactTimesWithNoWallTime) {
 }
 
 TEST(AsioTimer, WallClockTicksKeepTheirRate) {
+  // Ticks on absolute deadlines do not drift: a handler's own time and each
+  // wake-up's lateness delay that tick only. Every handler here takes 1 ms,
+  // so a timer that rescheduled from the end of its handler would need at
+  // least 99 * (5 + 1) = 594 ms for 100 ticks; on deadlines the run is
+  // 99 * 5 = 495 ms plus the last tick's lateness and handler, and 5 ms more
+  // for each tick skipped (a wake-up 9 ms late skips one: the timer does not
+  // burst to catch up).
+  using std::chrono::milliseconds;
   boost::asio::io_context io;
   net::SteadyClock clock;
-  int ticks = 0;
+  std::vector<net::Nanoseconds> due_times;
   auto t0 = clock.now();
-  net::AsioPeriodicTimer timer(io, clock, std::chrono::milliseconds(5), [&](net::Nanoseconds) {
-    if (++ticks == 40) {
+  net::AsioPeriodicTimer timer(io, clock, milliseconds(5), [&](net::Nanoseconds due) {
+    due_times.push_back(due);
+    std::this_thread::sleep_for(milliseconds(1));
+    if (due_times.size() == 100) {
       io.stop();
     }
   });
   timer.start();
   io.run();
   auto elapsed = clock.now() - t0;
-  EXPECT_EQ(ticks, 40);
-  // 39 periods after the first tick; absolute scheduling, so no accumulated drift.
-  EXPECT_GE(elapsed, std::chrono::milliseconds(39 * 5));
-  EXPECT_LT(elapsed, std::chrono::milliseconds(39 * 5 + 2000));  // generous: CI runs tests side by side
+  ASSERT_EQ(due_times.size(), 100u);
+  const auto periods = static_cast<long>(99 + timer.missed());
+  EXPECT_EQ(due_times.back() - due_times.front(), milliseconds(5 * periods)) << "due times on the 5 ms grid";
+  EXPECT_GE(elapsed, milliseconds(5 * periods + 1));
+  // 60 ms above the minimum is the lateness allowed to the last wake-up: on
+  // the 2-core CI machine, shared with a coupled CFD run's two busy MPI ranks,
+  // a woken thread waits at most a few scheduler periods (CFS's is 12 ms on
+  // 2 CPUs). A drifting timer (>= 594 ms without a skip) is outside.
+  EXPECT_LT(elapsed, milliseconds(5 * periods + 1 + 60));
 }
 
 TEST(AsioTimer, OverrunningHandlerSkipsMissedTicks) {

@@ -7,7 +7,7 @@
 //   survives a lossy lab network. A deadline of 5 periods lets readers notice
 //   a stopped stream through the requested-deadline-missed status.
 // - LargeExchange: RotorSources, FlowSamples. About 250 kB a sample; best
-//   effort loses about half of them when fragmented, so reliable. Keep-last
+//   effort loses fragmented samples (docs/net.md), so reliable. Keep-last
 //   with a small depth bounds memory; the coupling has at most two exchanges
 //   in flight (the pipelined one and the one being computed), so a depth of 4
 //   never drops a sample the peer has not consumed.
