@@ -375,13 +375,15 @@ TEST(CockpitNode, ImageGeneratorStreamsDecodeAndInterpolateOverLoopback) {
       // The bridge renders its clock minus 20 ms on the states' header times,
       // so the frame shows the flight at t0 + ts = the send time - 20 ms: the
       // lag to its arrival here is 20 ms plus the send and the receive
-      // (microseconds on loopback), never less. Up to 20 ms more is one
-      // wake-up delay on the shared 2-core CI machine: of the receiving
-      // thread here, or of a state's delivery to the bridge (a state more
-      // than 10 ms late makes the bridge hold the newest one it has).
+      // (microseconds on loopback), never less. More is wake-up delays on
+      // the shared 2-core CI machine: a state reaches the bridge through
+      // three threads (Cyclone's receive thread, the node's reader thread,
+      // its io_context; one more than 10 ms late makes the bridge hold the
+      // newest state it has), a frame reaches this test through one. 30 ms
+      // allows each of them a scheduler period or so (CFS's is 12 ms on 2 CPUs).
       double lag_ms = std::chrono::duration<double, std::milli>(at - t0).count() - ts * 1e3;
       EXPECT_GE(lag_ms, 19.99);
-      EXPECT_LT(lag_ms, 40.0);
+      EXPECT_LT(lag_ms, 50.0);
     }
   }
   EXPECT_GE(held, 10);
