@@ -10,7 +10,7 @@ set -euo pipefail
 build=${1:-build/release}
 scenario=${2:-scenarios/hover_hold.toml}
 sim="$build/sim_server/app/pilcfd-sim"
-probe="$build/tests/sim_server/scenario/pilcfd-pacing-probe"
+probe="$build/tests/sim_server/app/pilcfd-pacing-probe"
 for exe in "$sim" "$probe"; do
   [[ -x "$exe" ]] || { echo "sim_pacing.sh: $exe not built (cmake --build --preset release)" >&2; exit 2; }
 done

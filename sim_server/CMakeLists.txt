@@ -1,20 +1,15 @@
 # Flight-dynamics host: fdm/ (the model, a plain library), control/ (NLDI),
-# scenario/ (scenarios and the flight executive), coupling/ (the flight
-# model's side of the CFD coupling), the pilcfd-sim executable (app/) and
-# engineering tools (tools/).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fdm/CMakeLists.txt)
-  add_subdirectory(fdm)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
-  add_subdirectory(app)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/control/CMakeLists.txt)
-  add_subdirectory(control)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/CMakeLists.txt)
-  add_subdirectory(scenario)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
-  add_subdirectory(tools)
-endif()
+# scenario/ (the scenario file and the reference trajectory), executive/
+# (flight set-up, the flight executive, its observers and checks, pacing),
+# output/ (the run folder's writers), coupling/ (the flight model's side of
+# the CFD coupling), the pilcfd-sim executable (app/) and engineering tools
+# (tools/); the launcher (launcher/) is added from the top level, as it
+# needs the CFD too. fdm and control depend on none of the others.
+add_subdirectory(fdm)
+add_subdirectory(control)
+add_subdirectory(scenario)
+add_subdirectory(executive)
+add_subdirectory(output)
 add_subdirectory(coupling)
+add_subdirectory(app)
+add_subdirectory(tools)

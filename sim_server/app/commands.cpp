@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,7 +12,9 @@
 #include "fdm/aircraft/integrator.hpp"
 #include "fdm/aircraft/model.hpp"
 #include "fdm/trim/linearize.hpp"
+#include "fdm/trim/modes.hpp"
 #include "fdm/trim/trim.hpp"
+#include "pilcfd/common/files.hpp"
 #include "pilcfd/common/units.hpp"
 
 namespace pilcfd::sim_app {
@@ -217,6 +218,29 @@ json matrix_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
+// The mode table (fdm/trim/modes.hpp); null where a figure does not apply.
+json modes_json(const std::vector<fdm::Mode>& modes) {
+  const auto or_null = [](const std::optional<double>& v) { return v ? json(*v) : json(); };
+  json out = json::array();
+  for (const fdm::Mode& m : modes) {
+    json shares = json::object();
+    for (std::size_t k = 0; k < fdm::k_rigid_states.size(); ++k) shares[fdm::k_rigid_states[k]] = m.shares[k];
+    json largest = json::array();
+    for (int k : m.largest) largest.push_back(fdm::k_rigid_states[static_cast<std::size_t>(k)]);
+    out.push_back({{"name", m.name},
+                   {"re", m.eigenvalue.real()},
+                   {"im", m.eigenvalue.imag()},
+                   {"period_s", or_null(m.period_s)},
+                   {"damping_ratio", or_null(m.damping_ratio)},
+                   {"time_constant_s", or_null(m.time_constant_s)},
+                   {"shares", shares},
+                   {"largest_shares", largest},
+                   {"longitudinal_share", m.longitudinal_share},
+                   {"lateral_share", m.lateral_share}});
+  }
+  return out;
+}
+
 json linear_json(const fdm::LinearModel& lm, const fdm::Trimmer& trimmer, double weight_N) {
   json j;
   j["speed_kt"] = u::mps_to_kt(lm.trim.condition.speed_mps);
@@ -229,6 +253,7 @@ json linear_json(const fdm::LinearModel& lm, const fdm::Trimmer& trimmer, double
     ev.push_back({{"re", e.real()}, {"im", e.imag()}});
   }
   j["eigenvalues"] = ev;
+  j["modes"] = modes_json(fdm::identify_modes(lm.a, u::mps_to_kt(lm.trim.condition.speed_mps)));
   Eigen::Matrix<double, 9, 1> x0;
   x0.head<3>() = lm.trim.state.segment<3>(fdm::sx::velocity);
   x0.segment<3>(3) = lm.trim.state.segment<3>(fdm::sx::rates);
@@ -266,7 +291,7 @@ CommandAction add_trim_command(CLI::App& app) {
 }
 
 CommandAction add_linearize_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("linearize", "A, B and eigenvalues about a trim, or a speed schedule");
+  auto* sub = app.add_subcommand("linearize", "A, B, eigenvalues and modes about a trim, or a speed schedule");
   auto opt = std::make_shared<ConditionOptions>();
   opt->add_to(*sub, false);
   auto schedule = std::make_shared<bool>(false);
@@ -309,16 +334,7 @@ CommandAction add_linearize_command(CLI::App& app) {
       j = linear_json(fdm::linearize(trimmer, t), trimmer, cfg.gross_weight_N);
     }
     if (!out->empty()) {
-      const std::filesystem::path p(*out);
-      const std::filesystem::path tmp = p.string() + ".tmp";
-      {
-        std::ofstream f(tmp);
-        if (!f) {
-          throw std::runtime_error(*out + ": cannot write");
-        }
-        f << j.dump(2) << "\n";
-      }
-      std::filesystem::rename(tmp, p);  // nothing half-written is left behind
+      files::write_text_atomically(*out, j.dump(2) + "\n");  // nothing half-written is left behind
     } else {
       std::cout << j.dump(2) << "\n";
     }

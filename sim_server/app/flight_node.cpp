@@ -1,11 +1,7 @@
 // The flight executive of pilcfd-sim run: step order in flight_node.hpp.
 #include "flight_node.hpp"
 
-#include <signal.h>
-#include <sys/resource.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -16,6 +12,7 @@
 #include "coupling/rotor_coupling.hpp"
 #include "fdm/core/frames.hpp"
 #include "flight_run.hpp"
+#include "pilcfd/common/process.hpp"
 #include "pilcfd/common/units.hpp"
 #include "run_output.hpp"
 #include "sim_links.hpp"
@@ -28,29 +25,7 @@ using scenario::Pace;
 
 namespace {
 
-// SIGINT / SIGTERM end a run cleanly: the loop sees the flag between steps
-// and while it waits for the CFD, writes its outputs and stops the CFD.
-std::atomic<int> g_stop_signal{0};
-extern "C" void on_stop_signal(int sig) { g_stop_signal.store(sig); }
-
-void install_stop_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
-bool stop_signalled() { return g_stop_signal.load() != 0; }
-
 net::Nanoseconds ns_of(double t_s) { return net::Nanoseconds{std::llround(t_s * 1e9)}; }
-
-double process_cpu_s() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-}
 
 // Flat earth about the scenario's geodetic origin (spherical radius; good to
 // a few metres over a few km, which is what an image generator needs).
@@ -345,7 +320,7 @@ class CoupledSide final : public InflowPart {
     for (;;) {
       if (m_replies_seen >= seq) return;
       note_replies(m_link.take(m_coupling, t_s, seq - m_replies_seen));
-      if (m_replies_seen >= seq || stop_signalled()) return;
+      if (m_replies_seen >= seq || process::stop_requested()) return;
       if (deadline.expired()) {
         lose("no reply to RotorSources " + std::to_string(seq) + " within " + std::to_string(timeout_s) + " s");
         return;
@@ -421,7 +396,9 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
             << (inflow ? inflow->what() : std::string()) << ", DDS " << links.participant().config_origin() << " domain "
             << links.participant().domain_id() << "\n";
 
-  install_stop_signals();
+  // SIGINT / SIGTERM end a run cleanly: the loop sees the flag between steps
+  // and while it waits for the CFD, writes its outputs and stops the CFD.
+  process::install_stop_signals();
   bool paused = false;
   std::string stop_reason;
   const auto t_start = wall.now();
@@ -430,14 +407,14 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
     const double wall_s = std::chrono::duration<double>(wall.now() - t_start).count();
     nlohmann::json j = scenario::summary_json(run, wall_s, pacer.deadline_misses(), pace.text);
     if (inflow) inflow->add_to_summary(j);
-    j["process_cpu_s"] = {{"pilcfd-sim", process_cpu_s()}};
+    j["process_cpu_s"] = {{"pilcfd-sim", process::cpu_seconds()}};
     return j;
   };
   try {
     while (!run.done() && stop_reason.empty()) {
       // 1 commands
-      if (stop_signalled()) {
-        stop_reason = "interrupted by signal " + std::to_string(g_stop_signal.load());
+      if (process::stop_requested()) {
+        stop_reason = "interrupted by signal " + std::to_string(process::stop_signal());
         break;
       }
       const SimLinks::Commands c = links.take_commands();

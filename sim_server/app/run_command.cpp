@@ -1,10 +1,9 @@
 // pilcfd-sim run: the command line. Flies scenarios headless (autopilot),
 // piloted or coupled to the CFD, each through the flight executive of
 // flight_node.hpp (its step order, pacing, DDS links and outputs), then
-// renders the plots. Everything is checked before anything is flown.
+// renders the plots (plots.hpp). Everything is checked before anything is flown.
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -13,11 +12,11 @@
 
 #include "commands.hpp"
 #include "flight_node.hpp"
-#include "flight_run.hpp"
+#include "plots.hpp"
 #include "pilcfd/common/config.hpp"
 #include "pilcfd/common/units.hpp"
 #include "pilcfd/net/clock.hpp"
-#include "trim_sweep.hpp"
+#include "trim_sweep_output.hpp"
 
 namespace pilcfd::sim_app {
 
@@ -60,7 +59,9 @@ CommandAction add_run_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--out", opt->out, "run folder (default runs/<scenario name>; with several scenarios, a parent folder)");
   sub->add_option("--pace", opt->pace, "lockstep | realtime | scaled:F");
-  sub->add_flag("--plots", opt->plots, "render PNG plots (positions, attitudes, controls, thrust) with /usr/bin/python3");
+  sub->add_flag("--plots", opt->plots,
+                "render PNG plots (positions, attitudes, controls, thrust) with /usr/bin/python3 and matplotlib "
+                "(skipped, with the reason, where they are missing)");
   sub->add_option("--pilot-timeout-s", opt->fly.pilot_timeout_s, "PilotInput older than this is a lost inceptor")
       ->check(CLI::Range(0.02, 5.0));
   sub->add_option("--rotor-height-over-R", opt->rotor_height_over_R,
@@ -105,13 +106,15 @@ CommandAction add_run_command(CLI::App& app) {
     bool flights = std::any_of(scenarios.begin(), scenarios.end(),
                                [](const scenario::Scenario& s) { return s.sweep_speeds_mps.empty(); });
     if (opt->plots && flights) {
-      std::string cmd = "/usr/bin/python3 " PILCFD_PLOT_SCRIPT " --out " +
-                        (scenarios.size() == 1 ? dirs[0] : dirs[0].parent_path()).string();
+      std::vector<std::filesystem::path> runs;
       for (std::size_t i = 0; i < dirs.size(); ++i) {
-        if (scenarios[i].sweep_speeds_mps.empty()) cmd += " " + dirs[i].string();
+        if (scenarios[i].sweep_speeds_mps.empty()) runs.push_back(dirs[i]);
       }
-      if (std::system(cmd.c_str()) != 0) {
-        std::cerr << "pilcfd-sim: plotting failed (" << cmd << ")\n";
+      const PlotOutcome plots = render_plots(scenarios.size() == 1 ? dirs[0] : dirs[0].parent_path(), runs);
+      if (plots.kind == PlotOutcome::skipped) {
+        std::cout << "pilcfd-sim: plots skipped: " << plots.detail << "\n";
+      } else if (plots.kind == PlotOutcome::failed) {
+        std::cerr << "pilcfd-sim: plotting failed: " << plots.detail << "\n";
         rc = std::max(rc, 5);
       }
     }

@@ -7,13 +7,10 @@ namespace pilcfd::sim_app {
 SimLinks::SimLinks(net::Clock& wall)
     : m_wall(wall),
       m_participant("pilcfd-sim"),
-      m_state_topic(m_participant),
-      m_pilot_topic(m_participant),
-      m_command_topic(m_participant),
-      m_state_writer(m_participant, m_state_topic, wall),
-      m_pilot_reader(m_participant, m_pilot_topic),
-      m_command_reader(m_participant, m_command_topic),
-      m_command_writer(m_participant, m_command_topic, wall),
+      m_state_writer(m_participant, wall),
+      m_pilot_reader(m_participant),
+      m_command_reader(m_participant),
+      m_command_writer(m_participant, m_command_reader.topic(), wall),
       m_telemetry(m_participant, wall) {}
 
 SimLinks::Commands SimLinks::take_commands() {
@@ -55,10 +52,8 @@ void SimLinks::publish_stop(const std::string& why, double t_s) {
 
 CfdLink::CfdLink(net::Participant& p, net::Clock& wall)
     : m_wall(wall),
-      m_sources_topic(p),
-      m_flow_topic(p),
-      m_writer(p, m_sources_topic, wall),
-      m_reader(p, m_flow_topic),
+      m_writer(p, wall),
+      m_reader(p),
       m_waitset(p) {
   m_waitset.attach(m_reader, 1);
 }

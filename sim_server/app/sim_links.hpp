@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "coupling/rotor_coupling.hpp"
-#include "flight_run.hpp"
+#include "step_record.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "pilcfd/net/telemetry.hpp"
 
@@ -59,12 +59,11 @@ class SimLinks {
  private:
   net::Clock& m_wall;
   net::Participant m_participant;
-  net::Topic<msg::AircraftState> m_state_topic;
-  net::Topic<msg::PilotInput> m_pilot_topic;
-  net::Topic<msg::SimCommand> m_command_topic;
-  net::Writer<msg::AircraftState> m_state_writer;
-  net::Reader<msg::PilotInput> m_pilot_reader;
-  net::Reader<msg::SimCommand> m_command_reader;
+  net::Publication<msg::AircraftState> m_state_writer;
+  net::Subscription<msg::PilotInput> m_pilot_reader;
+  // SimCommand both ways: the subscription takes pause / run / stop, the
+  // writer on its topic sends CMD_STOP at the end (take_commands skips our own).
+  net::Subscription<msg::SimCommand> m_command_reader;
   net::Writer<msg::SimCommand> m_command_writer;
   net::TelemetryPublisher m_telemetry;
   PilotLink m_pilot;
@@ -97,10 +96,8 @@ class CfdLink {
 
  private:
   net::Clock& m_wall;
-  net::Topic<msg::RotorSources> m_sources_topic;
-  net::Topic<msg::FlowSamples> m_flow_topic;
-  net::Writer<msg::RotorSources> m_writer;
-  net::Reader<msg::FlowSamples> m_reader;
+  net::Publication<msg::RotorSources> m_writer;
+  net::Subscription<msg::FlowSamples> m_reader;
   net::WaitSet m_waitset;
   std::vector<msg::SourcePoint> m_points;  // storage the written sample views
   std::vector<msg::Vec3f> m_queries;

@@ -18,6 +18,7 @@ add_library(pilcfd_fdm STATIC
   aircraft/model.cpp
   trim/trim.cpp
   trim/linearize.cpp
+  trim/modes.cpp
   trim/pitch_budget.cpp
 )
 add_library(pilcfd::fdm ALIAS pilcfd_fdm)

@@ -1,53 +1,13 @@
-#include "trim_sweep.hpp"
+#include "trim_sweep_output.hpp"
 
 #include <cstdio>
-#include <fstream>
-#include <stdexcept>
 
+#include "pilcfd/common/files.hpp"
 #include "pilcfd/common/units.hpp"
 
 namespace pilcfd::scenario {
 
 namespace u = pilcfd::units;
-
-std::vector<SweepPoint> run_trim_sweep(const Scenario& sc) {
-  fdm::AircraftConfig cfg = fdm::load_aircraft(sc.aircraft_dir, sc.loading);
-  if (sc.weight_N) {
-    fdm::set_gross_weight(cfg, *sc.weight_N, sc.file.string() + ": aircraft.weight_lb");
-  }
-  fdm::Model model(cfg);
-  fdm::Trimmer trimmer(model);
-  std::vector<SweepPoint> out;
-  const fdm::TrimResult* previous = nullptr;
-  for (double v : sc.sweep_speeds_mps) {
-    fdm::FlightCondition fc;
-    fc.speed_mps = v;
-    fc.altitude_m = sc.origin_altitude_m;
-    fc.density_altitude_m = sc.density_altitude_m;
-    fc.wind_ned_mps = sc.steady_wind_ned_mps;
-    SweepPoint p;
-    p.speed_kt = u::mps_to_kt(v);
-    p.trim = trimmer.solve(fc, previous);
-    out.push_back(p);
-    previous = out.back().trim.converged ? &out.back().trim : nullptr;
-  }
-  return out;
-}
-
-namespace {
-
-void atomic_write(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::path tmp = path;
-  tmp += ".partial";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-}  // namespace
 
 nlohmann::json write_trim_sweep(const Scenario& sc, const std::vector<SweepPoint>& points,
                                 const std::filesystem::path& dir, double wall_s) {
@@ -106,8 +66,8 @@ nlohmann::json write_trim_sweep(const Scenario& sc, const std::vector<SweepPoint
   }
   j["checks"] = checks;
   j["passed"] = passed;
-  atomic_write(dir / "trim_sweep.csv", csv);
-  atomic_write(dir / "summary.json", j.dump(2) + "\n");
+  files::write_text_atomically(dir / "trim_sweep.csv", csv);
+  files::write_text_atomically(dir / "summary.json", j.dump(2) + "\n");
   return j;
 }
 

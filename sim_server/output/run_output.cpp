@@ -1,9 +1,9 @@
 #include "run_output.hpp"
 
-#include <fstream>
 #include <stdexcept>
 #include <system_error>
 
+#include "pilcfd/common/files.hpp"
 #include "pilcfd/common/units.hpp"
 
 namespace pilcfd::scenario {
@@ -64,15 +64,7 @@ void RunOutput::write_row(const StepRecord& r, double step_wall_s) {
 }
 
 void RunOutput::write_summary(const nlohmann::json& summary) {
-  std::filesystem::path tmp = m_dir / "summary.json.partial";
-  {
-    std::ofstream out(tmp);
-    out << summary.dump(2) << "\n";
-    if (!out) {
-      throw std::runtime_error(tmp.string() + ": cannot write");
-    }
-  }
-  std::filesystem::rename(tmp, m_dir / "summary.json");
+  files::write_text_atomically(m_dir / "summary.json", summary.dump(2) + "\n");
 }
 
 void RunOutput::finish(const nlohmann::json& summary) {

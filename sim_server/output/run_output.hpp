@@ -1,9 +1,11 @@
 #pragma once
-// The run folder: timeseries.csv (one row per flight-model step) and
-// summary.json. Both are written under temporary names and renamed into
-// place only when complete, so a run folder never holds a half-written file;
-// a failed run removes its partial time history and leaves a summary.json
-// that says it failed and why.
+// The run folder of a flight: timeseries.csv (one row per flight-model
+// step) and summary.json. The time history streams into
+// timeseries.csv.partial while the run flies (a live reader may follow it)
+// and is renamed into place when complete; summary.json is written into
+// place whole (pilcfd::files). A run folder thus never holds a half-written
+// file; a failed run removes its partial time history and leaves a
+// summary.json that says it failed and why.
 
 #include <cstdio>
 #include <filesystem>

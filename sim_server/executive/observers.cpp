@@ -1,0 +1,36 @@
+#include "observers.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pilcfd::scenario {
+
+double attitude_excursion_rad(const StepRecord& r, double trim_roll_rad, double trim_pitch_rad) {
+  return std::max(std::abs(r.euler_rad[0] - trim_roll_rad), std::abs(r.euler_rad[1] - trim_pitch_rad));
+}
+
+void RunningFigures::observe(const StepRecord& r) {
+  if (r.phase != Phase::free_flight) return;
+  FlightFigures& f = m_fig;
+  ++f.samples;
+  f.max_position_error_m = std::max(f.max_position_error_m, r.position_error_m);
+  m_sum_sq_error += r.position_error_m * r.position_error_m;
+  f.rms_position_error_m = std::sqrt(m_sum_sq_error / static_cast<double>(f.samples));
+  f.final_position_error_m = r.position_error_m;
+  f.max_height_error_m = std::max(f.max_height_error_m, std::abs(r.reference_ned_m.z() - r.position_ned_m.z()));
+  f.max_attitude_excursion_rad =
+      std::max(f.max_attitude_excursion_rad, attitude_excursion_rad(r, m_trim_roll_rad, m_trim_pitch_rad));
+  m_sum_controls += r.controls_pct;
+  f.mean_controls_pct = m_sum_controls / static_cast<double>(f.samples);
+  const double n = static_cast<double>(f.samples);
+  f.mean_main_rotor_power_W += (r.power_W - f.mean_main_rotor_power_W) / n;
+  f.mean_main_rotor_thrust_N += (r.thrust_N - f.mean_main_rotor_thrust_N) / n;
+  f.max_controls_pct = f.max_controls_pct.cwiseMax(r.controls_pct);
+  f.min_controls_pct = f.min_controls_pct.cwiseMin(r.controls_pct);
+  if (r.vortex_ring_warning) {
+    f.vortex_ring_warning = true;
+    f.vortex_ring_time_s += m_dt_s;
+  }
+}
+
+}  // namespace pilcfd::scenario
