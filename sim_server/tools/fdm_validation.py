@@ -8,7 +8,7 @@ its losses), the level-flight trims at 16,400 lb against the published
 GENHEL-class trims and beside the previous model (docs/validation/
 fdm_previous_trims.json) with their pitching-moment budget, the power curve, climbs, descents, ground effect,
 the trim at 5,150 ft density altitude, the linear models with their modes
-identified from the eigenvectors, and the benchmark. Every number comes from
+(identified by pilcfd-sim linearize from the eigenvectors), and the benchmark. Every number comes from
 the programs' output; the bands come from data/uh60a/validation_bands.toml,
 which the tests read too.
 
@@ -17,7 +17,7 @@ that holds because of how the model is built is labelled "by construction"
 and does not count. The script exits 1 when any comparison does not agree
 (after writing the report, which lists them), 2 when a run fails.
 
-Usage (from the repository root; /usr/bin/python3 has numpy and matplotlib):
+Usage (from the repository root; /usr/bin/python3 has matplotlib):
   /usr/bin/python3 sim_server/tools/fdm_validation.py \\
       --sim build/release/sim_server/app/pilcfd-sim --aircraft data/uh60a
 """
@@ -35,12 +35,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 N_PER_LBF = 4.4482216152605
 M_PER_FT = 0.3048
 W_PER_HP = 745.69987158227022
-STATES = ["u", "v", "w", "p", "q", "r", "phi", "theta", "psi"]
 
 
 def run(cmd):
@@ -94,85 +92,22 @@ def radius_ft(aircraft):
 
 # ---------------------------------------------------------------- modes
 
-def identify_modes(a_matrix, speed_kt):
-    """Eigenvalues of A with the mode each one is, from its eigenvectors.
-
-    The shares are the modal participation factors |l_ik r_ki| (right
-    eigenvector r_i, left eigenvector l_i = row i of R^-1), normalised over the
-    states: they do not depend on the units of the states, which a share of
-    the eigenvector's own components would. The longitudinal (u w q theta)
-    and lateral-directional (v p r phi psi) shares and the dominant states
-    name the mode."""
-    a = np.array(a_matrix)
-    lam, right = np.linalg.eig(a)
-    left = np.linalg.inv(right)
-    part = np.abs(right * left.T)  # part[k, i]: state k in mode i
-    out = []
-    seen = set()
-    for i in np.argsort(lam.real):
-        e = lam[i]
-        key = (round(e.real, 6), round(abs(e.imag), 6))
-        if key in seen:
-            continue
-        seen.add(key)
-        share = part[:, i] / max(part[:, i].sum(), 1e-300)
-        shares = {s: float(share[k]) for k, s in enumerate(STATES)}
-        lon = shares["u"] + shares["w"] + shares["q"] + shares["theta"]
-        lat = 1.0 - lon
-        top = sorted(shares, key=lambda s: -shares[s])[:3]
-        pair = {"u": "u", "v": "v", "w": "w", "p": "p", "phi": "p", "q": "q", "theta": "q", "r": "r", "psi": "r"}
-        motion = {}
-        for st, val in shares.items():  # a rate and its angle are one motion
-            motion[pair[st]] = motion.get(pair[st], 0.0) + val
-        first = max(motion, key=motion.get)
-        osc = abs(e.imag) > 1e-3
-        hover = speed_kt < 15.0
-        if abs(e) < 1e-3:
-            name = "heading (neutral)" if shares["psi"] >= 0.5 else "neutral"
-        elif osc:
-            if lon >= lat:
-                name = ("longitudinal hover oscillation (phugoid-like)" if hover else "phugoid") \
-                    if motion["u"] + motion["q"] >= motion["w"] else "short-period pitch"
-            elif hover:
-                name = "lateral hover oscillation"
-            else:
-                name = "Dutch roll" if motion["v"] + motion["r"] >= motion["p"] else "lateral oscillation"
-        else:
-            if not hover and lat >= 0.6 and abs(e.real) < 0.3:
-                name = "spiral"  # the slow real lateral-directional mode of forward flight
-            elif first == "w":
-                name = "heave subsidence"
-            elif first == "p":
-                name = "roll subsidence"
-            elif first == "q":
-                name = "pitch subsidence"
-            elif first == "r":
-                name = "yaw subsidence"
-            elif first == "u":
-                name = "speed subsidence"
-            else:
-                name = "sideslip subsidence"
-        wn = abs(e)
-        out.append({"re": e.real, "im": abs(e.imag), "name": name, "top": top, "shares": shares,
-                    "lon": lon, "lat": lat, "period_s": 2 * math.pi / abs(e.imag) if osc else None,
-                    "zeta": (-e.real / wn) if osc else None,
-                    "time_constant_s": (-1.0 / e.real) if (not osc and abs(e.real) > 1e-6) else None})
-    return out
-
-
 def mode_rows(modes):
+    """Table rows of the mode table `pilcfd-sim linearize --json` gives
+    ("modes": identified in C++, sim_server/fdm/trim/modes.hpp)."""
     rows = []
     for m in modes:
         lam = f"{m['re']:.4f}" + (f" +- {m['im']:.4f}i" if m["im"] > 1e-3 else "")
         if m["period_s"] is not None:
-            char = f"period {m['period_s']:.1f} s, damping ratio {m['zeta']:.3f}"
+            char = f"period {m['period_s']:.1f} s, damping ratio {m['damping_ratio']:.3f}"
         elif m["time_constant_s"] is not None:
             tc = m["time_constant_s"]
             char = (f"time constant {tc:.2f} s" if tc > 0 else f"time to double {math.log(2) * -tc:.1f} s")
         else:
             char = "neutral"
-        dom = ", ".join(f"{s} {100 * m['shares'][s]:.0f} %" for s in m["top"])
-        rows.append(f"| {m['name']} | {lam} | {char} | {dom} | {100 * m['lon']:.0f} / {100 * m['lat']:.0f} |")
+        dom = ", ".join(f"{s} {100 * m['shares'][s]:.0f} %" for s in m["largest_shares"])
+        rows.append(f"| {m['name']} | {lam} | {char} | {dom} | "
+                    f"{100 * m['longitudinal_share']:.0f} / {100 * m['lateral_share']:.0f} |")
     return rows
 
 
@@ -487,7 +422,7 @@ def main():
         w("")
         w("| mode | eigenvalue 1/s | characteristics | largest state shares | lon / lat % |")
         w("|---|---|---|---|---|")
-        for row in mode_rows(identify_modes(lin[kt]["A"], kt)):
+        for row in mode_rows(lin[kt]["modes"]):
             w(row)
         w("")
     w("Derivatives a user looks at first (accelerations per unit state or per % of control; the inertia "

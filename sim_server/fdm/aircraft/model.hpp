@@ -18,6 +18,13 @@
 //   3b, 9 again       free flight only: the blades with the body acceleration
 //                     predicted by the first pass (blade mass is weakly coupled)
 //
+// Before 1 the evaluation takes its kinematics from the state and the
+// supplied external flow (a field is evaluated at this stage's azimuth and
+// attitude); after 7b the state derivative is assembled. Each numbered
+// stage is one private function below, called in this order by
+// derivative(); a stage reads only what the stages before it wrote (one
+// Evaluation record, model.cpp).
+//
 // derivative() is pure: state, inputs -> state derivative (and optionally the
 // diagnostics of that evaluation). Nothing here reads a clock; integration
 // lives in integrator.hpp.
@@ -112,6 +119,20 @@ class Model {
   const DriveTrain& drive_train() const { return m_drive; }
 
  private:
+  struct Evaluation;  // one evaluation's stage results (model.cpp)
+  void kinematics_and_supplied_flow(Evaluation& e) const;
+  void evaluate_atmosphere(Evaluation& e) const;               // 1
+  void evaluate_main_rotor_aerodynamics(Evaluation& e) const;  // 3
+  void evaluate_inflow_and_wash(Evaluation& e) const;          // 4
+  void evaluate_tail_rotor(Evaluation& e) const;               // 5
+  void evaluate_fuselage(Evaluation& e) const;                 // 6
+  void evaluate_empennage(Evaluation& e) const;                // 7
+  void evaluate_drive_train(Evaluation& e) const;              // 8
+  void evaluate_blades_and_body(Evaluation& e) const;          // 3b, 9 (twice in free flight)
+  void evaluate_stabilator_servo(Evaluation& e) const;         // 7b
+  StateVector state_derivative(const Evaluation& e) const;
+  void fill_diagnostics(const Evaluation& e, Diagnostics& diag) const;
+
   AircraftConfig m_cfg;
   Atmosphere m_atmosphere;
   ControlMixing m_mixing;

@@ -3,6 +3,9 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -11,8 +14,9 @@ struct CliRun {
   int rc = 0;
   std::string out;
 };
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(PILCFD_SIM_EXE) + " " + args + " 2>&1";
+// `env`: VAR=value assignments for the command's environment, or empty.
+CliRun run_env(const std::string& env, const std::string& args) {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(PILCFD_SIM_EXE) + " " + args + " 2>&1";
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -22,6 +26,7 @@ CliRun run(const std::string& args) {
   r.rc = WEXITSTATUS(pclose(p));
   return r;
 }
+CliRun run(const std::string& args) { return run_env("", args); }
 const std::string aircraft = std::string("--aircraft ") + PILCFD_SOURCE_DIR + "/data/uh60a";
 }  // namespace
 
@@ -110,10 +115,49 @@ TEST(SimCli, LinearizeAndBench) {
   EXPECT_EQ(j.at("A").at(0).size(), 9u);
   EXPECT_EQ(j.at("B").at(0).size(), 4u);
   EXPECT_EQ(j.at("eigenvalues").size(), 9u);
+  // The mode table (fdm/trim/modes.hpp): the hover's seven modes, each with
+  // the keys the validation report reads.
+  ASSERT_EQ(j.at("modes").size(), 7u);
+  for (const auto& m : j.at("modes")) {
+    for (const char* k : {"name", "re", "im", "period_s", "damping_ratio", "time_constant_s", "shares",
+                          "largest_shares", "longitudinal_share", "lateral_share"}) {
+      EXPECT_TRUE(m.contains(k)) << k;
+    }
+  }
+  EXPECT_EQ(j.at("modes").at(0).at("name").get<std::string>(), "roll subsidence");
   r = run("bench " + aircraft + " --steps 2000 --json");
   ASSERT_EQ(r.rc, 0) << r.out;
   j = nlohmann::json::parse(r.out);
   EXPECT_GT(j.at("steps_per_second").get<double>(), 0.0);
   EXPECT_NEAR(j.at("real_time_factor").get<double>(), j.at("steps_per_second").get<double>() * 0.01, 1e-6);
   EXPECT_TRUE(j.at("final_state_finite").get<bool>());
+}
+
+TEST(SimCli, RunWithoutMatplotlibCompletesAndSaysThePlotsWereSkipped) {
+  // A matplotlib that cannot be imported, first on the Python path.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_cli_no_matplotlib";
+  std::filesystem::create_directories(dir / "fake" / "matplotlib");
+  std::ofstream(dir / "fake" / "matplotlib" / "__init__.py") << "raise ImportError('matplotlib hidden by the test')\n";
+  const std::string scenario = std::string(PILCFD_SCENARIOS) + "/hover_hold.toml";
+  const CliRun r = run_env("PYTHONPATH=" + (dir / "fake").string(),
+                           "run " + scenario + " --out " + (dir / "run").string() + " --plots");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("plots skipped: /usr/bin/python3 cannot import matplotlib"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "timeseries.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "positions.png"));
+}
+
+TEST(SimCli, RunRendersThePlotsWithTheScriptBesideTheExecutable) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib here";
+  }
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_cli_plots";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("run " + std::string(PILCFD_SCENARIOS) + "/hover_hold.toml --out " + dir.string() + " --plots");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(r.out.find("plots skipped"), std::string::npos) << r.out;
+  for (const char* png : {"positions.png", "attitudes.png", "controls.png", "thrust.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / png)) << png;
+  }
 }

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -192,17 +194,21 @@ TEST_F(CoupledLoop, RealtimeNeverWaitsAndFallsBackPastTheStalenessLimit) {
   ASSERT_TRUE(standin.wait_for_line("ready", 10s));
   net::SteadyClock clock;
   net::Participant p("pilcfd-test-monitor");
-  net::Topic<msg::AircraftState> st(p);
-  net::Reader<msg::AircraftState> states(p, st);
+  net::Subscription<msg::AircraftState> states(p);
   const std::string out = ::testing::TempDir() + "pilcfd_coupled_rt_" + std::to_string(getpid());
   test::PeerProcess sim(PILCFD_SIM, {"run", sc, "--pace", "realtime", "--out", out});
   double max_staleness = 0.0;
   bool saw_cfd = false, saw_fallback_after_cfd = false;
   std::uint32_t fallbacks = 0;
+  // The pace seen from here: the sim time and this process's steady-clock
+  // arrival time of the first and the last AircraftState.
+  std::optional<std::pair<std::int64_t, std::chrono::steady_clock::time_point>> first, last;
   const auto until = std::chrono::steady_clock::now() + 60s;
   while (!sim.exited() && std::chrono::steady_clock::now() < until) {
     states.wait(100ms);
     states.take([&](const msg::AircraftState& a) {
+      last.emplace(a.header.sim_time_ns, std::chrono::steady_clock::now());
+      if (!first) first = last;
       max_staleness = std::max(max_staleness, a.cfd_staleness_s);
       saw_cfd = saw_cfd || a.inflow_source == pilcfd_msg_INFLOW_CFD;
       saw_fallback_after_cfd = saw_fallback_after_cfd || (saw_cfd && a.inflow_source == pilcfd_msg_INFLOW_PITT_PETERS);
@@ -212,9 +218,17 @@ TEST_F(CoupledLoop, RealtimeNeverWaitsAndFallsBackPastTheStalenessLimit) {
   ASSERT_EQ(sim.wait_exit(30s), 0);
   std::ifstream in(out + "/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  // The flight model kept real time: 200 steps, none waited for the CFD.
-  EXPECT_GE(s["real_time_factor"].get<double>(), 0.8);
-  EXPECT_LE(s["real_time_factor"].get<double>(), 1.2);
+  // The flight model kept real time, measured from outside: over the 2 s
+  // flown, sim time advanced with this process's clock. Had it waited for
+  // the stand-in (one reply per 50 ms against one request per 20 ms) it
+  // would have run at 0.4 x; the band 0.8-1.2 leaves room for the arrival
+  // jitter of two samples and a loaded machine, and still tells the two apart.
+  ASSERT_TRUE(first && last);
+  const double sim_span_s = 1e-9 * static_cast<double>(last->first - first->first);
+  const double wall_span_s = std::chrono::duration<double>(last->second - first->second).count();
+  ASSERT_GT(sim_span_s, 1.5);
+  EXPECT_GE(sim_span_s / wall_span_s, 0.8) << sim_span_s << " s of sim time in " << wall_span_s << " s";
+  EXPECT_LE(sim_span_s / wall_span_s, 1.2) << sim_span_s << " s of sim time in " << wall_span_s << " s";
   EXPECT_GE(s["cfd_fallbacks"].get<int>(), 1);
   EXPECT_LT(s["free_flight_fraction_on_cfd"].get<double>(), 1.0);
   EXPECT_LE(s["max_cfd_staleness_s"].get<double>(), 0.1 + 1e-9);  // never flown on older flow

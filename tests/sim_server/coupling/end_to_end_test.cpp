@@ -90,16 +90,22 @@ TEST_F(EndToEnd, CoupledSmokeRunAnswersEveryExchangeWithPhysicalVelocities) {
   EXPECT_EQ(s["cfd_fallbacks"].get<int>(), 0);
   EXPECT_FALSE(s["cfd_lost"].get<bool>());
   EXPECT_DOUBLE_EQ(s["free_flight_fraction_on_cfd"].get<double>(), 1.0);
-  // Physical velocities: the disk downwash a fraction of momentum theory's
-  // v_h after 3 s (the wake is still developing on its way to the ground,
-  // so above half of it, and not above the far-wake 2 v_h), nothing anywhere
-  // faster than 3 v_h.
+  // Physical velocities. Momentum theory: v_h = sqrt(T / 2 rho A) at the
+  // disk out of ground effect; at z/R = 1 the ground lowers the induced
+  // velocity (Cheeseman-Bennett, common/ground_effect.hpp), so the CFD's
+  // mean disk downwash lies below v_h; above 0.8 v_h once the wake has had
+  // the 1 s freeze and 2 s of free flight to develop (this lockstep run is
+  // deterministic: 0.91 v_h, against the flight model's own ground-effect
+  // inflow of 0.99 v_h; the CFD's is lower, its disk spread over the 8 ft
+  // Gaussian and its wake still developing). No velocity anywhere exceeds the fully
+  // contracted far wake's 2 v_h (1.4 v_h here: the ground jet and the
+  // smeared tip vortices).
   const double vh = s["momentum_theory_vh_mps"].get<double>();
   EXPECT_NEAR(vh, 11.7, 0.5);
-  EXPECT_GT(s["mean_disk_downwash_mps"].get<double>(), 0.5 * vh);
-  EXPECT_LT(s["mean_disk_downwash_mps"].get<double>(), 2.0 * vh);
+  EXPECT_GT(s["mean_disk_downwash_mps"].get<double>(), 0.8 * vh);
+  EXPECT_LT(s["mean_disk_downwash_mps"].get<double>(), 1.0 * vh);
   EXPECT_TRUE(std::isfinite(s["max_cfd_speed_mps"].get<double>()));
-  EXPECT_LT(s["max_cfd_speed_mps"].get<double>(), 3.0 * vh);
+  EXPECT_LT(s["max_cfd_speed_mps"].get<double>(), 2.0 * vh);
   // The aircraft stayed put through the coupling transient.
   EXPECT_LT(s["max_position_error_ft"].get<double>(), 5.0);
   EXPECT_LT(s["max_attitude_excursion_deg"].get<double>(), 5.0);

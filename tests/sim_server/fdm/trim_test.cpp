@@ -4,12 +4,14 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "fdm/aircraft/integrator.hpp"
 #include "fdm/core/frames.hpp"
 #include "fdm/trim/linearize.hpp"
+#include "fdm/trim/modes.hpp"
 #include "fdm/trim/pitch_budget.hpp"
 #include "fdm/trim/trim.hpp"
 #include "pilcfd/common/config.hpp"
@@ -125,11 +127,34 @@ TEST(Trim, ClimbAndDescent1000FpmAndGroundEffect) {
     for (double fpm : {1000.0, -1000.0}) {
       const TrimResult t = trimmer().solve(level(kt, fpm), &lv);
       ASSERT_TRUE(t.converged) << kt << " kt, " << fpm << " fpm: residual " << t.residual;
-      // Climbing costs power, descending saves it; roughly W * climb rate.
+      // Climbing costs power, descending saves it.
       const double dp = t.total_power_W - lv.total_power_W;
-      const double wv = test::uh60a().gross_weight_N * fpm * u::mps_per_fpm;
+      const double weight_N = test::uh60a().gross_weight_N;
+      const double vc = fpm * u::mps_per_fpm;
       EXPECT_GT(dp * fpm, 0.0);
-      EXPECT_NEAR(dp, wv, 0.6 * std::abs(wv)) << kt << " kt " << fpm << " fpm";
+      if (kt == 0.0) {
+        // Axial flight, momentum theory: the induced power T (Vc + v_i)
+        // with v_i = -Vc/2 + sqrt((Vc/2)^2 + v_h^2) (T = W), so the ideal
+        // increment is W (Vc/2 + sqrt((Vc/2)^2 + v_h^2) - v_h), about
+        // 0.55 W Vc at 1,000 ft/min (0.45 W Vc descending, the formula
+        // Pitt-Peters' steady solution follows through the vortex-ring
+        // region). It is a lower bound: the real rotor's induced-power
+        // factor (1.05-1.15) and the tail rotor, whose power follows the
+        // main-rotor torque (about 9 % of it in hover), add to it; the
+        // profile power hardly changes. Hence 1.0-1.3 x ideal (the model:
+        // 1.20 climbing, 1.17 descending).
+        const double vh = lv.vortex_ring.vh_mps;
+        const double ideal = weight_N * (vc / 2.0 + std::sqrt(vc * vc / 4.0 + vh * vh) - vh);
+        EXPECT_GT(dp / ideal, 1.0) << fpm << " fpm: ideal " << ideal << " W";
+        EXPECT_LT(dp / ideal, 1.3) << fpm << " fpm: ideal " << ideal << " W";
+      } else {
+        // Forward flight: the induced velocity is small (4.3 m/s at 60 kt,
+        // 2.6 at 100 kt) and changes little with the path angle, so the
+        // increment is the work against gravity, W Vc; the tail rotor's
+        // share (+7-9 %) and the drag changes of the new attitude and
+        // inflow move it by up to 15 % (the model: 0.94-1.07 W Vc).
+        EXPECT_NEAR(dp, weight_N * vc, 0.15 * std::abs(weight_N * vc)) << kt << " kt " << fpm << " fpm";
+      }
     }
   }
   FlightCondition ige = level(0.0);
@@ -169,6 +194,42 @@ TEST(Linearize, HoverDerivativesHaveTheKnownSigns) {
     unstable = unstable || (e.real() > 0.0 && std::abs(e.imag()) > 0.05);
   }
   EXPECT_TRUE(unstable);
+}
+
+TEST(Linearize, HoverModesAreTheTableOfTheValidationReport) {
+  // docs/validation/fdm.md, "Hover": eigenvalues as printed there (4
+  // decimals, so within half of the last digit), names and the three
+  // largest participation shares.
+  const TrimResult t = trimmer().solve(level(0.0));
+  ASSERT_TRUE(t.converged);
+  const std::vector<Mode> modes = identify_modes(linearize(trimmer(), t).a, 0.0);
+  struct Row {
+    const char* name;
+    double re, im;
+    const char* largest[3];
+  };
+  const Row table[] = {
+      {"roll subsidence", -5.9263, 0.0, {"p", "q", "v"}},
+      {"pitch subsidence", -1.2730, 0.0, {"q", "u", "theta"}},
+      {"yaw subsidence", -0.8591, 0.0, {"r", "q", "phi"}},
+      {"heave subsidence", -0.2736, 0.0, {"w", "u", "v"}},
+      {"lateral hover oscillation", -0.1447, 0.5209, {"v", "phi", "theta"}},
+      {"heading (neutral)", 0.0, 0.0, {"psi", "r", "w"}},
+      {"longitudinal hover oscillation (phugoid-like)", 0.2172, 0.4500, {"theta", "u", "phi"}},
+  };
+  ASSERT_EQ(modes.size(), std::size(table));
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    EXPECT_EQ(modes[i].name, table[i].name) << i;
+    EXPECT_NEAR(modes[i].eigenvalue.real(), table[i].re, 5e-5) << table[i].name;
+    EXPECT_NEAR(modes[i].eigenvalue.imag(), table[i].im, 5e-5) << table[i].name;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_STREQ(k_rigid_states[static_cast<std::size_t>(modes[i].largest[k])], table[i].largest[k])
+          << table[i].name;
+    }
+  }
+  // The lateral oscillation: period 12.1 s, damping ratio 0.268.
+  EXPECT_NEAR(*modes[4].period_s, 12.1, 0.05);
+  EXPECT_NEAR(*modes[4].damping_ratio, 0.268, 5e-4);
 }
 
 TEST(Trim, FreeFlightFromTrimStartsInEquilibrium) {
