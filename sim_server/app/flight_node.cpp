@@ -299,7 +299,6 @@ class CoupledSide final : public InflowPart {
   void lose(const std::string& why) {
     if (m_lost) return;
     m_lost = true;
-    m_lost_reason = why;
     std::cerr << "pilcfd-sim: " << m_sc.name << ": CFD lost: " << why << "; flying on the flight model's own inflow\n";
     m_links.telemetry().set_status("CFD lost: " + why);
   }
@@ -352,7 +351,6 @@ class CoupledSide final : public InflowPart {
   std::uint64_t m_prev_seq = 0;
   std::uint64_t m_replies_seen = 0;
   bool m_lost = false;
-  std::string m_lost_reason;
   net::Nanoseconds m_first_sent_wall{0};
   net::Nanoseconds m_last_reply_wall{0};
   double m_staleness_s = 0.0;

@@ -89,7 +89,6 @@ class CfdLink {
   // Sleeps until a reply may have arrived or `timeout` passes.
   void wait(std::chrono::nanoseconds timeout) { m_waitset.wait(timeout); }
 
-  std::uint64_t rejected_by_layer() const { return m_reader.counters().rejected; }
   // CFD simulated seconds per second of solver wall time, over the accepted replies.
   double solver_real_time_factor() const { return m_solver_wall_s > 0 ? m_advanced_s / m_solver_wall_s : 0.0; }
   std::uint64_t lost_samples() const { return m_reader.counters().lost; }

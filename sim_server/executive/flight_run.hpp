@@ -42,7 +42,6 @@ class FlightRun {
 
   bool done() const { return m_phase == Phase::ended; }
   double time_s() const { return m_t_s; }
-  Phase phase() const { return m_phase; }
   // Advances one flight-model step. `pilot` is the newest pilot input for a
   // piloted scenario, or nullopt when there is none (stream stopped, inceptor
   // lost): the controller then holds the trim attitude and the height.
@@ -76,7 +75,6 @@ class FlightRun {
   const FlightFigures& figures() const { return m_figures.figures(); }
   std::vector<CheckResult> evaluate_checks() const { return m_checks.evaluate(); }
   const Scenario& scenario() const { return m_setup.scenario; }
-  const control::LinearSchedule& schedule() const { return *m_setup.schedule; }
   double dt_s() const { return m_dt_s; }
 
  private:

@@ -28,7 +28,6 @@ class RunOutput {
   void write_row(const StepRecord& r, double step_wall_s);
   void finish(const nlohmann::json& summary);
   void fail(const std::string& error, nlohmann::json summary);
-  const std::filesystem::path& dir() const { return m_dir; }
 
  private:
   void write_summary(const nlohmann::json& summary);
