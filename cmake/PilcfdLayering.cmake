@@ -10,16 +10,25 @@ set(PILCFD_LAYERS
   "sim_server/fdm|plain"
   "sim_server/control|plain"
   "sim_server/scenario|plain"
+  "sim_server/executive|plain"
+  "sim_server/output|plain"
   "sim_server/coupling|plain_hdf5"
   "cfd_cluster/grid|plain"
   "cfd_cluster/numerics|plain"
   "cfd_cluster/geometry|plain"
   "cfd_cluster/sources|plain"
+  "cfd_cluster/config|plain"
+  "cfd_cluster/exchange|plain"
   "cfd_cluster/parallel|no_dds"
   "cfd_cluster/io|no_dds"
+  "cfd_cluster/run|no_dds"
+  "cfd_cluster/mpmd|no_dds"
+  "cfd_cluster/coupled|no_dds"
   "cockpit_bridge/inceptor|plain"
   "cockpit_bridge/ig|plain"
-  "cockpit_bridge/stats|plain")
+  "cockpit_bridge/stats|plain"
+  "monitor/include|plain"
+  "monitor/src|plain")
 
 function(pilcfd_enforce_layering)
   set(manifest "${CMAKE_BINARY_DIR}/layering_manifest.txt")

@@ -10,10 +10,12 @@
 #               airwake database reader)
 #   no_dds      the CFD cluster's own libraries: MPI and HDF5 are theirs,
 #               DDS belongs to the bridge node alone
+# "DDS" is Cyclone's headers and the DDS half of net/; net/'s clock and
+# step-time histogram (pilcfd_timing) carry no DDS.
 file(STRINGS "${MANIFEST}" entries)
-set(dds_re "#[ \t]*include[ \t]*[<\"](dds/|pilcfd/net/)")
+set(dds_re "#[ \t]*include[ \t]*[<\"](dds/|pilcfd/net/(domain_config|entities|error|header|messages|participant|qos|telemetry))")
 set(mpi_re "#[ \t]*include[ \t]*[<\"]mpi\\.h")
-set(asio_re "#[ \t]*include[ \t]*[<\"]boost/(asio|beast)")
+set(asio_re "#[ \t]*include[ \t]*[<\"](boost/(asio|beast)|pilcfd/net/(udp|asio_timer))")
 set(sdl_re "#[ \t]*include[ \t]*[<\"]SDL")
 set(hdf5_re "#[ \t]*include[ \t]*[<\"](hdf5|H5Cpp)")
 set(clock_re "steady_clock|system_clock|high_resolution_clock|clock_gettime|gettimeofday|MPI_Wtime")

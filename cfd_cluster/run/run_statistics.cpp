@@ -1,24 +1,11 @@
 #include "run/run_statistics.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 
 #include "pilcfd/common/percentile.hpp"
+#include "pilcfd/common/process.hpp"
 
 namespace pilcfd::cfd {
-
-namespace {
-
-// Peak resident memory of this process, MB (pilcfd::process has CPU times
-// only).
-double peak_rss_mb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;
-}
-
-}  // namespace
 
 void RunStatistics::begin_step(WallPhaseTimer& timer) {
   if (m_steps_run != m_warmup_steps) return;
@@ -64,7 +51,7 @@ void RunStatistics::report(nlohmann::json& j, const CaseConfig& cfg, MpiComm& co
                       {"sources", share(timer.seconds(Phase::sources))},
                       {"sampling", share(timer.seconds(Phase::sampling))},
                       {"output", share(timer.seconds(Phase::output))}};
-  const double rss_mb = peak_rss_mb();
+  const double rss_mb = process::peak_rss_mb();
   j["peak_rss_mb"] = comm.sum(rss_mb);
   j["peak_rss_mb_per_rank_max"] = comm.max(rss_mb);
   j["mg_cycles_per_step"] = steps > 0 ? static_cast<double>(m_cycles) / static_cast<double>(steps) : 0.0;

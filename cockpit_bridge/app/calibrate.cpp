@@ -17,6 +17,7 @@
 
 #include "inceptor/calibration.hpp"
 #include "pilcfd/common/config.hpp"
+#include "pilcfd/common/files.hpp"
 #include "pilcfd/net/clock.hpp"
 #include "sdl_inceptor.hpp"
 
@@ -167,14 +168,7 @@ int run_calibrate(const CalibrateOptions& opt) {
 
   std::string text = cockpit::write_mapping(cal.mapping(dev.name, dev.is_virtual ? "" : dev.guid));
   cockpit::parse_mapping(text, opt.out);  // what we write must read back
-  std::filesystem::path tmp = out;
-  tmp += ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  std::filesystem::rename(tmp, out);
+  pilcfd::files::write_text_atomically(out, text);
   std::cout << "\n";
   say("Wrote " + opt.out + " (dead band " + std::to_string(cockpit::Calibrator::k_default_dead_band) +
       " on the centred controls, no expo: edit the file to taste).");

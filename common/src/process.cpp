@@ -27,6 +27,12 @@ CpuTimes cpu_times() {
   return t;
 }
 
+double peak_rss_mb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in kB on Linux
+}
+
 void install_stop_signals(std::initializer_list<int> signals) {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;

@@ -73,7 +73,7 @@ void RunOutput::finish(const nlohmann::json& summary) {
     throw std::runtime_error(m_partial.string() + ": write failed");
   }
   m_csv = nullptr;
-  std::filesystem::rename(m_partial, m_dir / "timeseries.csv");
+  files::commit(m_partial, m_dir / "timeseries.csv");
   write_summary(summary);
 }
 

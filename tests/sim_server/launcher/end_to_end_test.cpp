@@ -92,7 +92,7 @@ TEST_F(EndToEnd, CoupledSmokeRunAnswersEveryExchangeWithPhysicalVelocities) {
   EXPECT_DOUBLE_EQ(s["free_flight_fraction_on_cfd"].get<double>(), 1.0);
   // Physical velocities. Momentum theory: v_h = sqrt(T / 2 rho A) at the
   // disk out of ground effect; at z/R = 1 the ground lowers the induced
-  // velocity (Cheeseman-Bennett, common/ground_effect.hpp), so the CFD's
+  // velocity (Cheeseman-Bennett, common/include/pilcfd/common/ground_effect.hpp), so the CFD's
   // mean disk downwash lies below v_h; above 0.8 v_h once the wake has had
   // the 1 s freeze and 2 s of free flight to develop (this lockstep run is
   // deterministic: 0.91 v_h, against the flight model's own ground-effect

@@ -1,7 +1,7 @@
 #pragma once
 // Facts about the running process that the executables report: its CPU
 // seconds (every figure of "CPU per simulated second" in the docs comes from
-// here) and its stop signals.
+// here), its peak memory and its stop signals.
 
 #include <initializer_list>
 
@@ -16,6 +16,9 @@ struct CpuTimes {
 };
 CpuTimes cpu_times();
 inline double cpu_seconds() { return cpu_times().total_s(); }
+
+// Peak resident memory of this process so far, MB (getrusage's ru_maxrss).
+double peak_rss_mb();
 
 // Stop signals: install() makes each listed signal (SIGINT and SIGTERM by
 // default) set a flag instead of ending the process, so that a run loop can
