@@ -113,12 +113,6 @@ void read_numerics(const Table& num, CaseConfig& c) {
   c.flow.projection = num.choice_or("projection", "final_stage", {"final_stage", "every_stage"}) == "final_stage"
                           ? Projection::final_stage
                           : Projection::every_stage;
-  num.choice_or("convection", "upwind5", {"upwind5"});
-  c.poisson = num.choice_or("poisson_solver", "multigrid", {"multigrid", "hypre_pfmg"}) == "multigrid"
-                  ? PoissonSolverKind::multigrid
-                  : PoissonSolverKind::hypre_pfmg;
-  if (c.poisson == PoissonSolverKind::hypre_pfmg)
-    throw num.error("poisson_solver", "hypre_pfmg is the cross-check in the tests (parallel/hypre_poisson), not a run option yet; use \"multigrid\"");
   c.flow.poisson_rel_tol = num.number_or("poisson_rel_tol", 1e-3, 1e-14, 0.5);
   c.flow.poisson_max_cycles = static_cast<int>(num.integer_or("poisson_max_cycles", 30, 1, 1000));
   c.poisson_failure_limit = num.integer_or("poisson_failure_limit", 10, 0, 1000000000);

@@ -22,7 +22,6 @@
 namespace pilcfd::cfd {
 
 enum class SourceKind { none, disk, file };
-enum class PoissonSolverKind { multigrid, hypre_pfmg };
 
 struct OutputSpec {
   std::filesystem::path dir = "runs/cfd";
@@ -75,7 +74,6 @@ struct CaseConfig {
   // The run stops with an error once more pressure solves than this have
   // ended above poisson_rel_tol at poisson_max_cycles.
   long long poisson_failure_limit = 10;
-  PoissonSolverKind poisson = PoissonSolverKind::multigrid;
   double memory_limit_gb = 0.0;
   std::vector<Primitive> geometry;
   SourceKind source_kind = SourceKind::none;
