@@ -1,5 +1,6 @@
 // The shared runtime helpers of common/: files written into place, CPU
-// seconds and stop signals, nearest-rank percentiles.
+// seconds and stop signals, nearest-rank percentiles, command lines, run
+// folders.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -12,10 +13,13 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/files.hpp"
 #include "pilcfd/common/percentile.hpp"
 #include "pilcfd/common/process.hpp"
+#include "pilcfd/common/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -162,4 +166,77 @@ TEST(Percentile, NearestRankByItsDefinition) {
   EXPECT_EQ(pilcfd::stats::percentile({3.0, 1.0, 2.0}, 0.5), 2.0);
   EXPECT_EQ(pilcfd::stats::nearest_rank_index(3, 0.5), 1u);
   EXPECT_EQ(pilcfd::stats::nearest_rank_index(1, 0.99), 0u);
+}
+
+// ---- command lines -----------------------------------------------------
+
+namespace {
+
+// Parses `args` into an app with one bounded number; the exit code of a refusal.
+int parse_number(std::vector<std::string> args, double* value = nullptr) {
+  CLI::App app{"test"};
+  double v = 1.0;
+  app.add_option("--speed-kt", v, "speed")->check(pilcfd::cli::finite_range(-50.0, 200.0));
+  std::vector<const char*> argv{"test"};
+  for (const auto& a : args) argv.push_back(a.c_str());
+  int rc = -1;
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const bool ok = pilcfd::cli::parse(app, static_cast<int>(argv.size()), argv.data(), rc);
+  testing::internal::GetCapturedStdout();
+  testing::internal::GetCapturedStderr();
+  if (value != nullptr) *value = v;
+  return ok ? -1 : rc;
+}
+
+}  // namespace
+
+TEST(CommandLine, FiniteNumbersInRangeAreTakenEverythingElseExitsTwo) {
+  double v = 0.0;
+  EXPECT_EQ(parse_number({"--speed-kt", "80"}, &v), -1);
+  EXPECT_EQ(v, 80.0);
+  EXPECT_EQ(parse_number({"--speed-kt", "-50"}, &v), -1) << "the bounds are inside the range";
+  for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e400", "200.0001", "-51", "80kt", "", "0x"}) {
+    EXPECT_EQ(parse_number({"--speed-kt", bad}), pilcfd::cli::k_bad_input) << bad;
+  }
+  EXPECT_EQ(parse_number({"--no-such-flag"}), pilcfd::cli::k_bad_input) << "an unknown flag is bad input too";
+  EXPECT_EQ(parse_number({"--help"}), 0);
+}
+
+TEST(CommandLine, TheRefusalNamesTheValueAndTheRange) {
+  std::string s = "nan";
+  EXPECT_NE(pilcfd::cli::finite_range(0.0, 1.0)(s).find("not a finite number"), std::string::npos);
+  s = "3";
+  EXPECT_NE(pilcfd::cli::finite_range(0.0, 1.0)(s).find("outside [0, 1]"), std::string::npos);
+  s = "0.5";
+  EXPECT_EQ(pilcfd::cli::finite_range(0.0, 1.0)(s), "");
+}
+
+// ---- run folders ---------------------------------------------------------
+
+TEST(RunFolder, ANewOrEmptyFolderIsTakenAndAnEarlierRunIsRefusedUnlessOverwritten) {
+  const fs::path d = fresh_dir("run_folder");
+  const fs::path run = d / "runs" / "hover";
+  pilcfd::files::prepare_run_folder(run, false);
+  EXPECT_TRUE(fs::is_directory(run));
+  pilcfd::files::prepare_run_folder(run, false);  // empty: fine
+  std::ofstream(run / "summary.json") << "{\"passed\": true}";
+  fs::create_directories(run / "cfd" / "slices");
+  std::ofstream(run / "cfd" / "slices" / "s.txt") << "x";
+  try {
+    pilcfd::files::prepare_run_folder(run, false);
+    FAIL() << "a folder with an earlier run must be refused";
+  } catch (const pilcfd::files::RunFolderError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(run.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("--overwrite"), std::string::npos) << what;
+  }
+  EXPECT_TRUE(fs::exists(run / "summary.json")) << "a refusal touches nothing";
+  pilcfd::files::prepare_run_folder(run, true);
+  EXPECT_TRUE(fs::is_directory(run));
+  EXPECT_TRUE(fs::is_empty(run)) << "--overwrite clears the earlier run";
+  const fs::path file = d / "not_a_folder";
+  std::ofstream(file) << "x";
+  EXPECT_THROW(pilcfd::files::prepare_run_folder(file, true), pilcfd::files::RunFolderError);
+  EXPECT_TRUE(fs::exists(file)) << "a file in the way is never removed";
 }
