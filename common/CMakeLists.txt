@@ -2,7 +2,8 @@
 # MPI or Asio: strict TOML configuration access and the table of which part
 # reads each scenario section, unit conversions, the ground-effect
 # references, and the runtime helpers every program shares (files written
-# into place, CPU seconds and stop signals, percentiles).
+# into place, run folders, CPU seconds and stop signals, percentiles, and
+# command lines: cli.hpp is header-only over CLI11).
 add_library(pilcfd_common STATIC src/config.cpp src/scenario_sections.cpp src/files.cpp src/process.cpp)
 add_library(pilcfd::common ALIAS pilcfd_common)
 target_include_directories(pilcfd_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
