@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -114,21 +115,29 @@ TEST(AtomicFiles, CommitFailureRemovesTheTemporaryAndNamesBoth) {
 }
 
 TEST(ProcessCpu, BusyWorkIsCountedAndSleepIsNot) {
-  using clock = std::chrono::steady_clock;
+  // Spin until the kernel's own process CPU clock (CLOCK_PROCESS_CPUTIME_ID,
+  // an independent reading) has advanced 0.2 s, however loaded the machine
+  // is; getrusage must see the same work to within its tick.
+  auto process_clock_s = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
   const double before = pilcfd::process::cpu_seconds();
+  const double clock_before = process_clock_s();
   volatile double x = 0.0;
-  const auto until = clock::now() + std::chrono::milliseconds(300);
-  while (clock::now() < until) x = x + 1.0;
+  while (process_clock_s() - clock_before < 0.2) x = x + 1.0;
   const double busy = pilcfd::process::cpu_seconds() - before;
-  // 300 ms of spinning on one thread: at least 100 ms of CPU even on a loaded
-  // 2-core machine, and not more than the wall time plus the clock's tick.
-  EXPECT_GT(busy, 0.1);
-  EXPECT_LT(busy, 0.35);
+  const double by_clock = process_clock_s() - clock_before;
+  // getrusage counts in scheduler ticks (4 ms at most with HZ 250): within 0.02 s.
+  EXPECT_NEAR(busy, by_clock, 0.02);
   const double before_sleep = pilcfd::process::cpu_seconds();
   usleep(300'000);
-  EXPECT_LT(pilcfd::process::cpu_seconds() - before_sleep, 0.05) << "a sleeping process uses no CPU";
+  EXPECT_LT(pilcfd::process::cpu_seconds() - before_sleep, 0.02) << "a sleeping process uses no CPU";
   const auto t = pilcfd::process::cpu_times();
   EXPECT_NEAR(t.total_s(), t.user_s + t.system_s, 0.0);
+  EXPECT_GT(pilcfd::process::peak_rss_mb(), 1.0) << "a running test process holds more than 1 MB";
+  EXPECT_LT(pilcfd::process::peak_rss_mb(), 1024.0);
 }
 
 TEST(StopSignals, ASignalSetsTheFlagWithItsNumberInsteadOfEndingTheProcess) {
