@@ -17,8 +17,10 @@ packages=(
   nlohmann-json3-dev libspdlog-dev libsdl2-dev
   # the monitor's CFD slice images
   libpng-dev
-  # tests (chromium: the monitor dashboard's headless-browser test, with a font for its screenshot)
-  libgtest-dev libgmock-dev chromium fonts-dejavu-core
+  # tests (chromium: the monitor dashboard's headless-browser test, with a font for its screenshot;
+  # prometheus: only for its linter, promtool, which checks the monitor's /metrics; its server is
+  # kept from running below)
+  libgtest-dev libgmock-dev chromium fonts-dejavu-core prometheus
   # the cockpit's decoder fuzz target (libFuzzer) and the benchmarks' CPU-time measurement
   # (deploy/check-flightgear.sh installs FlightGear itself: 1.3 GB, bench only)
   clang libclang-rt-14-dev time
@@ -47,4 +49,16 @@ echo "install-deps.sh: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Debian's prometheus package enables and starts a Prometheus server on port
+# 9090 wherever the init system lets it (a container's policy-rc.d usually
+# does not): the tests need promtool only, so nothing is left running,
+# listening or starting at boot.
+if [[ " ${missing[*]} " == *" prometheus "* ]]; then
+  if [[ -d /run/systemd/system ]]; then
+    systemctl disable --now prometheus.service
+  elif [[ -x /etc/init.d/prometheus ]]; then
+    /etc/init.d/prometheus stop >/dev/null 2>&1 || true  # not running: nothing to stop
+    if command -v update-rc.d >/dev/null; then update-rc.d prometheus disable >/dev/null 2>&1 || true; fi
+  fi
+fi
 echo "install-deps.sh: done"

@@ -1,8 +1,11 @@
 #include "monitor_run.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -46,6 +49,35 @@ void check_output_folder(const std::string& file, const char* option) {
   }
 }
 
+// A file written into place at exit (pilcfd::files) can be: its folder
+// exists, the name is not a folder, and the temporary the write goes through
+// can be created there (it is, and removed again). Found now, not after the run.
+void check_writable_at_exit(const std::string& file, const char* option) {
+  namespace fs = std::filesystem;
+  check_output_folder(file, option);
+  const fs::path path = fs::absolute(file);
+  const std::string what = std::string(option) + " " + file;
+  if (fs::is_directory(path)) throw std::invalid_argument(what + ": is a folder");
+  const fs::path probe = files::temporary_for(path);
+  const bool existed = fs::exists(probe);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw std::invalid_argument(what + ": cannot write in " + path.parent_path().string() + ": " +
+                                std::strerror(errno));
+  }
+  ::close(fd);
+  if (!existed) fs::remove(probe);
+}
+
+// The dashboard and /metrics answer anyone who reaches the address, without
+// authentication: only 127.0.0.0/8 keeps them on this machine.
+void warn_beyond_loopback(const std::string& http, const std::string& host) {
+  if (host.rfind("127.", 0) == 0) return;
+  std::cerr << "pilcfd-monitor: warning: --http " << http << " listens beyond this machine: whoever reaches "
+            << host << " reads the dashboard and /metrics (no authentication); 127.0.0.1 keeps them local"
+            << std::endl;
+}
+
 net::Nanoseconds seconds(double s) {
   return std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(s));
 }
@@ -55,15 +87,12 @@ net::Nanoseconds seconds(double s) {
 int run_monitor(const RunOptions& o) {
   // Everything is checked before the participant starts.
   std::optional<std::pair<std::string, std::uint16_t>> listen;
-  if (!o.http.empty()) listen = parse_listen_address(o.http);
-  if (!o.json_summary.empty()) check_output_folder(o.json_summary, "--json-summary");
-  std::ofstream csv;
-  if (!o.csv.empty()) {
-    check_output_folder(o.csv, "--csv");
-    csv.open(o.csv);
-    if (!csv) throw std::invalid_argument("--csv " + o.csv + ": cannot open for writing");
-    csv << monitor::csv_header() << std::flush;
+  if (!o.http.empty()) {
+    listen = parse_listen_address(o.http);
+    warn_beyond_loopback(o.http, listen->first);
   }
+  if (!o.json_summary.empty()) check_writable_at_exit(o.json_summary, "--json-summary");
+  if (!o.csv.empty()) check_output_folder(o.csv, "--csv");
   std::optional<std::filesystem::path> slices;
   if (!o.cfd_slices.empty()) slices = o.cfd_slices;  // may not exist yet: the solver creates it
 
@@ -75,15 +104,28 @@ int run_monitor(const RunOptions& o) {
   monitor::Metrics metrics(config, start_ns);
   std::mutex lock;
 
-  net::Participant participant("pilcfd-monitor");
-  DdsFeed feed(participant);
   Dashboard dashboard(metrics, lock, clock, slices);
   std::unique_ptr<HttpServer> server;
   if (listen) {
-    server = std::make_unique<HttpServer>(
-        listen->first, listen->second, [&](const HttpRequest& r) { return dashboard.handle(r); }, Dashboard::paths());
+    try {
+      server = std::make_unique<HttpServer>(
+          listen->first, listen->second, [&](const HttpRequest& r) { return dashboard.handle(r); },
+          Dashboard::paths());
+    } catch (const std::runtime_error& e) {
+      // The address the user named is taken (or not this host's): bad input, refused at start.
+      throw std::invalid_argument(e.what());
+    }
     dashboard.set_clients_source([&] { return server->clients(); });
   }
+  // The CSV is created last of the checks: a refusal above leaves no file.
+  std::ofstream csv;
+  if (!o.csv.empty()) {
+    csv.open(o.csv);
+    if (!csv) throw std::invalid_argument("--csv " + o.csv + ": cannot open for writing");
+    csv << monitor::csv_header() << std::flush;
+  }
+  net::Participant participant("pilcfd-monitor");
+  DdsFeed feed(participant);
   std::cerr << "pilcfd-monitor: DDS " << participant.config_origin() << " domain " << participant.domain_id();
   if (server) std::cerr << "; dashboard http://" << server->host() << ":" << server->port() << "/";
   std::cerr << std::endl;

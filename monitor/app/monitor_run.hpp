@@ -20,8 +20,9 @@
 // Steps 3-5 read the clock of step 1, so one pass's figures share one time.
 // At the stop: a last snapshot, its CSV row, and the summary JSON written
 // into place (pilcfd::files), with the reason of step 2 as exit_reason.
-// Every option is checked, and every output folder found, before the DDS
-// participant starts.
+// Every option is checked before the DDS participant starts: every output
+// folder found, the summary's folder shown to take a new file, the --http
+// address bound (a warning when it is not loopback).
 
 #include <string>
 
@@ -42,7 +43,9 @@ struct RunOptions {
 };
 
 // Runs the monitor until step 2 says stop; returns the exit status (0).
-// Throws std::invalid_argument for a bad option, before any DDS entity exists.
+// Throws std::invalid_argument for a bad option (an --http address that
+// cannot be listened on included), before any DDS entity exists; another
+// exception for a failure while running (the summary not written at exit).
 int run_monitor(const RunOptions& options);
 
 }  // namespace pilcfd::monitor_app

@@ -32,6 +32,7 @@
 #include <set>
 #include <thread>
 
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
 
@@ -306,17 +307,18 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"pilcfd-monitor-load: a synthetic cockpit + sim + CFD bridge with scripted timing"};
   Options o;
-  app.add_option("--duration-s", o.duration_s, "seconds of 10 ms ticks")->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--late-every", o.late_every, "every N-th state is written late (0: none)")->check(CLI::Range(0, 100000));
-  app.add_option("--late-ms", o.late_ms, "how late, ms")->check(CLI::Range(0.0, 9.0));
-  app.add_option("--nan-states", o.nan_states, "states sent with a NaN position")->check(CLI::Range(0, 100));
+  app.add_option("--duration-s", o.duration_s, "seconds of 10 ms ticks")->check(cli::finite_range(0.1, 3600.0));
+  app.add_option("--late-every", o.late_every, "every N-th state is written late (0: none)")
+      ->check(cli::finite_range(0, 100000));
+  app.add_option("--late-ms", o.late_ms, "how late, ms")->check(cli::finite_range(0.0, 9.0));
+  app.add_option("--nan-states", o.nan_states, "states sent with a NaN position")->check(cli::finite_range(0, 100));
   app.add_option("--sources-points", o.sources_points, "RotorSources points (0: no RotorSources / FlowSamples)")
-      ->check(CLI::Range(0, 50000));
+      ->check(cli::finite_range(0, 50000));
   app.add_flag("--end-phase", o.end_phase, "send a PHASE_ENDED state at the end");
   app.add_flag("--end-stop", o.end_stop, "send SimCommand CMD_STOP to \"*\" at the end (as the sim does)");
   app.add_flag("--inflow-cfd", o.inflow_cfd, "states say inflow_source = CFD with 20 ms staleness");
   app.add_option("--summary", o.summary, "write the figures the monitor must report to FILE");
-  CLI11_PARSE(app, argc, argv);
+  if (int rc = 0; !cli::parse(app, argc, argv, rc)) return rc;
   process::install_stop_signals();
   try {
     return run(o);

@@ -262,11 +262,15 @@ std::string prometheus_text(const Snapshot& s) {
   for (const auto& p : s.processes) w.sample({{"process", p.name}}, p.alive ? 1.0 : 0.0);
   w.family("pilcfd_process_real_time_factor", "gauge", "Telemetry.real_time_factor of the last window");
   for (const auto& p : s.processes) w.sample({{"process", p.name}}, p.latest.real_time_factor);
-  w.family("pilcfd_process_step_time_seconds", "gauge", "Telemetry step wall time of the last window");
+  // A gauge of the newest window's statistics, labelled `statistic`: a
+  // `quantile` label belongs to a summary only (promtool refuses it on a
+  // gauge), and Telemetry carries no sum to make this one a summary.
+  w.family("pilcfd_process_step_time_seconds", "gauge",
+           "Telemetry step wall time of the last window: statistic p50, p99 or max");
   for (const auto& p : s.processes) {
-    w.sample({{"process", p.name}, {"quantile", "0.5"}}, p.latest.step_p50_s);
-    w.sample({{"process", p.name}, {"quantile", "0.99"}}, p.latest.step_p99_s);
-    w.sample({{"process", p.name}, {"quantile", "1"}}, p.latest.step_max_s);
+    w.sample({{"process", p.name}, {"statistic", "p50"}}, p.latest.step_p50_s);
+    w.sample({{"process", p.name}, {"statistic", "p99"}}, p.latest.step_p99_s);
+    w.sample({{"process", p.name}, {"statistic", "max"}}, p.latest.step_max_s);
   }
   w.family("pilcfd_process_deadline_misses_total", "counter", "Telemetry.deadline_misses");
   for (const auto& p : s.processes) w.sample({{"process", p.name}}, static_cast<double>(p.latest.deadline_misses));

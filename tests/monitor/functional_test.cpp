@@ -5,8 +5,11 @@
 // program's own brute-force count over its script, not from the monitor.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
+#include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "child_process.hpp"
 #include "monitor_test_support.hpp"
@@ -205,4 +208,114 @@ TEST_F(MonitorOverDds, RefusesBadOptionsBeforeStarting) {
   EXPECT_EQ(bad_http.wait_exit(10s), 2);
   test::PeerProcess bad_folder(PILCFD_MONITOR_EXE, {"--json-summary", "/nonexistent/folder/monitor.json"});
   EXPECT_EQ(bad_folder.wait_exit(10s), 2);
+}
+
+namespace {
+
+// Runs `exe args` through /bin/sh (exec: the signal a test sends reaches the
+// program itself) with stderr joined to stdout, so a test reads its messages.
+test::PeerProcess with_messages(const std::string& exe, const std::vector<std::string>& args) {
+  std::string cmd = "exec " + exe;
+  for (const auto& a : args) cmd += " '" + a + "'";
+  return test::PeerProcess("/bin/sh", {"-c", cmd + " 2>&1"});
+}
+
+}  // namespace
+
+// Issue 17: /metrics must be what a real Prometheus accepts. promtool
+// (Debian's prometheus package, deploy/install-deps.sh) lints the whole live
+// exposition, with every process's Telemetry and the newest state in it.
+TEST_F(MonitorOverDds, MetricsPassPromtool) {
+  const std::string promtool = "/usr/bin/promtool";
+  if (!std::filesystem::exists(promtool)) {
+    GTEST_SKIP() << promtool << " is missing (Debian's prometheus package; deploy/install-deps.sh installs it)";
+  }
+  auto dir = test::fresh_dir("monitor_promtool");
+  const auto port = test::free_port();
+  test::PeerProcess monitor(PILCFD_MONITOR_EXE,
+                            {"--http", "127.0.0.1:" + std::to_string(port), "--quiet", "--duration-s", "60"});
+  ASSERT_TRUE(test::wait_for_http(port, "/metrics", 10s, [](const std::string&) { return true; }));
+  test::PeerProcess load(PILCFD_MONITOR_LOAD_EXE, {"--duration-s", "3", "--sources-points", "64", "--inflow-cfd"});
+  std::string metrics;
+  ASSERT_TRUE(test::wait_for_http(port, "/metrics", 20s, [&](const std::string& body) {
+    metrics = body;
+    return test::prom_value(body, "pilcfd_process_up{process=\"pilcfd-sim\"}") == 1.0 &&
+           test::prom_value(body, "pilcfd_process_up{process=\"pilcfd-cfd-bridge\"}") == 1.0 &&
+           test::prom_value(body, "pilcfd_aircraft_sim_time_seconds").has_value();
+  })) << metrics;
+  EXPECT_EQ(load.wait_exit(30s), 0);
+  monitor.send_signal(SIGTERM);
+  EXPECT_EQ(monitor.wait_exit(10s), 0);
+  const auto file = dir / "metrics.txt";
+  std::ofstream(file) << metrics;
+  FILE* p = popen((promtool + " check metrics < " + file.string() + " 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string said;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) said += buf;
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << said << "\n" << metrics;
+  EXPECT_EQ(said, "") << "promtool's lint findings";
+  // The step-time statistics stay, under a label a gauge may carry.
+  EXPECT_TRUE(test::prom_value(metrics, "pilcfd_process_step_time_seconds{process=\"pilcfd-sim\",statistic=\"p99\"}"));
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 17: every number finite and in its range, an unknown flag refused,
+// all with exit status 2 at once (--duration-s nan ran forever).
+TEST_F(MonitorOverDds, RefusesNonFiniteNumbersAndUnknownFlagsWithStatus2) {
+  const std::vector<std::vector<std::string>> monitor_cases = {
+      {"--duration-s", "nan"},  {"--duration-s", "inf"},    {"--csv-period-s", "nan"}, {"--fdm-period-ms", "-nan"},
+      {"--refresh-s", "1e400"}, {"--duration-s", "-1"},     {"--bogus"},               {"--http"},
+  };
+  for (const auto& args : monitor_cases) {
+    test::PeerProcess m(PILCFD_MONITOR_EXE, args);
+    EXPECT_EQ(m.wait_exit(10s), 2) << "pilcfd-monitor " << args[0] << (args.size() > 1 ? " " + args[1] : "");
+  }
+  const std::vector<std::vector<std::string>> load_cases = {
+      {"--duration-s", "nan"}, {"--late-ms", "nan"}, {"--late-every", "nan"}, {"--nan-states", "1e9"}, {"--bogus"},
+  };
+  for (const auto& args : load_cases) {
+    test::PeerProcess l(PILCFD_MONITOR_LOAD_EXE, args);
+    EXPECT_EQ(l.wait_exit(10s), 2) << "pilcfd-monitor-load " << args[0] << (args.size() > 1 ? " " + args[1] : "");
+  }
+  // The message names the option.
+  auto m = with_messages(PILCFD_MONITOR_EXE, {"--duration-s", "nan"});
+  EXPECT_EQ(m.wait_exit(10s), 2);
+  EXPECT_NE(m.output().find("--duration-s"), std::string::npos) << m.output();
+}
+
+// Issue 17: a summary that cannot be written is refused at start (exit 2,
+// before the DDS participant), not found after the run (exit 3).
+TEST_F(MonitorOverDds, RefusesAnUnwritableSummaryAtStart) {
+  auto dir = test::fresh_dir("monitor_unwritable");
+  std::filesystem::create_directories(dir / "a_folder");
+  // /proc takes no new file, even from root; a folder is no file.
+  for (const std::string& target : {std::string("/proc/monitor.json"), (dir / "a_folder").string()}) {
+    auto m = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "30", "--json-summary", target});
+    EXPECT_EQ(m.wait_exit(10s), 2) << target << ": " << m.output();
+    EXPECT_NE(m.output().find("--json-summary " + target), std::string::npos) << m.output();
+    EXPECT_EQ(m.output().find("DDS"), std::string::npos) << "refused before the participant: " << m.output();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "a_folder.tmp"));
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 17: --http beyond loopback is allowed (a lab dashboard) but said
+// aloud; an address already taken is refused naming --http, exit 2.
+TEST_F(MonitorOverDds, WarnsWhenHttpListensBeyondLoopbackAndRefusesATakenPort) {
+  auto wide = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "0.5", "--http", "0.0.0.0:0"});
+  EXPECT_EQ(wide.wait_exit(20s), 0) << wide.output();
+  EXPECT_NE(wide.output().find("warning: --http 0.0.0.0:0 listens beyond this machine"), std::string::npos)
+      << wide.output();
+  auto local = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "0.5", "--http", "127.0.0.1:0"});
+  EXPECT_EQ(local.wait_exit(20s), 0) << local.output();
+  EXPECT_EQ(local.output().find("warning"), std::string::npos) << local.output();
+
+  boost::asio::io_context io;
+  boost::asio::ip::tcp::acceptor taken(io, {boost::asio::ip::make_address("127.0.0.1"), 0});
+  const std::string address = "127.0.0.1:" + std::to_string(taken.local_endpoint().port());
+  auto refused = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "30", "--http", address});
+  EXPECT_EQ(refused.wait_exit(10s), 2) << refused.output();
+  EXPECT_NE(refused.output().find("--http " + address + ": cannot listen"), std::string::npos) << refused.output();
 }
