@@ -113,6 +113,10 @@ int run_calibrate(const CalibrateOptions& opt) {
     } else {
       std::cout << "Device to calibrate [0]: " << std::flush;
       std::string line = in.wait_line();
+      if (!line.empty() && (line.size() > 3 || line.find_first_not_of("0123456789") != std::string::npos)) {
+        throw std::invalid_argument("device choice \"" + line + "\": allowed 0.." +
+                                    std::to_string(devices.size() - 1));
+      }
       choice = line.empty() ? 0 : std::stoi(line);
     }
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include <boost/system/system_error.hpp>
+
 #include "inceptor/shaping.hpp"
 #include "node_support.hpp"
 #include "pilcfd/common/config.hpp"
@@ -39,11 +41,16 @@ InceptorSource::InceptorSource(const NodeOptions& options, const cockpit::Mappin
     : m_fg_controls(options.fg_controls), m_mapping(mapping), m_script(script), m_clock(clock) {
   if (m_mapping != nullptr) open_device(options);
   if (!m_fg_controls.empty()) {
-    m_fg_receiver = std::make_unique<net::UdpReceiver>(
-        io, endpoint_of(m_fg_controls, "--fg-controls"),
-        [this](std::span<const std::uint8_t> d, const boost::asio::ip::udp::endpoint&) { on_fg_controls(d); },
-        // One byte beyond the packet size: an oversized datagram is seen as such, not truncated to fit.
-        cockpit::fg_ctrls::k_size + 1);
+    try {
+      m_fg_receiver = std::make_unique<net::UdpReceiver>(
+          io, endpoint_of(m_fg_controls, "--fg-controls"),
+          [this](std::span<const std::uint8_t> d, const boost::asio::ip::udp::endpoint&) { on_fg_controls(d); },
+          // One byte beyond the packet size: an oversized datagram is seen as such, not truncated to fit.
+          cockpit::fg_ctrls::k_size + 1);
+    } catch (const boost::system::system_error& e) {
+      // Asio's own message names neither the flag nor the address.
+      throw config::ConfigError("--fg-controls " + m_fg_controls + ": cannot listen: " + e.code().message());
+    }
     m_status = "inceptor: FlightGear controls stream on " + m_fg_controls + " (waiting for packets)";
   }
 }
@@ -200,8 +207,15 @@ void InceptorSource::on_fg_controls(std::span<const std::uint8_t> datagram) {
     }
     return;
   }
+  const net::Nanoseconds now = m_clock.now();
+  if (m_counters.fg_packets > 0) {
+    const double gap_s = seconds(now - m_fg_last_at);
+    m_counters.fg_span_s += gap_s;
+    m_counters.fg_max_gap_s = std::max(m_counters.fg_max_gap_s, gap_s);
+  }
+  ++m_counters.fg_packets;
   m_fg_last = d.value;
-  m_fg_last_at = m_clock.now();
+  m_fg_last_at = now;
 }
 
 }  // namespace pilcfd::cockpit_app

@@ -53,6 +53,12 @@ struct InceptorCounters {
   std::uint64_t unknown_devices = 0;   // devices the mapping does not name, or that do not fit it
   std::uint64_t losses = 0;
   std::uint64_t returns = 0;
+  // FlightGear's controls stream: packets taken, the arrival time from the
+  // first to the newest (fg_span_s / (fg_packets - 1) is the mean period)
+  // and the longest gap between two.
+  std::uint64_t fg_packets = 0;
+  double fg_span_s = 0.0;
+  double fg_max_gap_s = 0.0;
 };
 
 class InceptorSource {
@@ -79,6 +85,7 @@ class InceptorSource {
   // process's read at the tick, so consecutive samples measure the schedule;
   // FlightGear's sample time is its packet's arrival.
   bool reads_a_device() const { return m_sdl != nullptr; }
+  bool reads_fg_controls() const { return m_fg_receiver != nullptr; }
   bool connected() const { return !m_last.lost; }
   const std::string& status() const { return m_status; }
   const InceptorCounters& counters() const { return m_counters; }

@@ -15,6 +15,7 @@
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "ig_outputs.hpp"
@@ -117,6 +118,7 @@ class CockpitNode {
   void read_states();
   void stop(const char* why);
   const std::string& status() const;
+  std::string stop_figures() const;
 
   NodeOptions m_opt;
   NodeInputs m_inputs;
@@ -176,6 +178,35 @@ CockpitNode::~CockpitNode() {
 const std::string& CockpitNode::status() const {
   static const std::string k_no_inceptor = "no inceptor: image-generator bridge only";
   return m_inceptor ? m_inceptor->status() : k_no_inceptor;
+}
+
+// The summary line's figures: those of the parts that ran, each named (an
+// SDL device's read period, FlightGear's packet stream; none for an
+// image-generator bridge without an inceptor).
+std::string CockpitNode::stop_figures() const {
+  std::ostringstream o;
+  if (!m_inceptor) {
+    o << "no inceptor";
+  } else {
+    const InceptorCounters& in = m_inceptor->counters();
+    o << m_samples << " PilotInput samples (";
+    if (m_inceptor->reads_a_device()) o << "max period " << format_number("%.1f", m_max_period_s * 1e3) << " ms, ";
+    o << (m_inceptor_timer ? m_inceptor_timer->missed() : 0) << " missed ticks of the 20 ms schedule), "
+      << m_phase_lock.relocks() << " phase locks, ";
+    if (m_inceptor->reads_fg_controls()) {
+      o << "FlightGear controls: " << in.fg_packets << " packets received (mean period "
+        << (in.fg_packets > 1 ? format_number("%.1f", in.fg_span_s * 1e3 / static_cast<double>(in.fg_packets - 1))
+                              : std::string("-"))
+        << " ms, longest gap " << (in.fg_packets > 1 ? format_number("%.1f", in.fg_max_gap_s * 1e3) : std::string("-"))
+        << " ms), " << in.rejected_packets << " rejected, ";
+    } else {
+      o << in.unknown_devices << " unknown devices, ";
+    }
+    o << in.losses << " inceptor losses";
+  }
+  o << "; " << m_states_received << " states, " << m_outputs.states().held_frames() << " of "
+    << m_outputs.states().frames() << " frames held" << m_outputs.packets_sent_by_output();
+  return o.str();
 }
 
 void CockpitNode::on_inceptor_tick(net::Nanoseconds due) {
@@ -306,14 +337,8 @@ int CockpitNode::run() {
   on_telemetry_tick();
   m_telemetry.publish(net::Nanoseconds{m_newest_sim_time_ns});
   const double wall_s = seconds(m_clock.now() - m_start);
-  const InceptorCounters inceptor = m_inceptor ? m_inceptor->counters() : InceptorCounters{};
-  std::cout << "pilcfd-cockpit: stopped after " << format_number("%.1f", wall_s) << " s: " << m_samples
-            << " PilotInput samples (max period " << format_number("%.1f", m_max_period_s * 1e3) << " ms, "
-            << (m_inceptor_timer ? m_inceptor_timer->missed() : 0) << " missed ticks), " << m_states_received
-            << " states, " << m_phase_lock.relocks() << " phase locks, " << m_outputs.states().held_frames() << " of "
-            << m_outputs.states().frames() << " frames held" << m_outputs.packets_sent_by_output() << ", "
-            << inceptor.rejected_packets << " packets rejected, " << inceptor.losses << " inceptor losses, "
-            << inceptor.unknown_devices << " unknown devices" << std::endl;
+  std::cout << "pilcfd-cockpit: stopped after " << format_number("%.1f", wall_s) << " s: " << stop_figures()
+            << std::endl;
   return 0;
 }
 

@@ -169,6 +169,19 @@ Mapping from_table(const config::Table& root) {
         m.buttons[static_cast<int>(b)] = read_button(*buttons, mode_button_name(b), m.api);
       }
     }
+    // One button requesting two modes is a mapping mistake: a press would
+    // send only the first.
+    for (std::size_t i = 0; i < m.buttons.size(); ++i) {
+      for (std::size_t j = i + 1; j < m.buttons.size(); ++j) {
+        const auto& a = m.buttons[i];
+        const auto& b = m.buttons[j];
+        if (a && b && a->index == b->index && a->name == b->name) {
+          throw buttons->error(mode_button_name(k_mode_buttons[j]),
+                               "the same button as " + button_key(k_mode_buttons[i]) +
+                                   "; each mode needs its own button");
+        }
+      }
+    }
   }
 
   if (auto ig = root.table_opt("image_generator")) {

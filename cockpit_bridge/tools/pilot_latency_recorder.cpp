@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "stats/percentiles.hpp"
@@ -44,10 +45,12 @@ int main(int argc, char** argv) {
   double duration_s = 60.0;
   double period_ms = 20.0;
   std::string json_path;
-  app.add_option("--duration-s", duration_s, "record this long (or until SIGINT / SIGTERM)")->check(CLI::Range(1.0, 1e6));
-  app.add_option("--nominal-period-ms", period_ms, "the inceptor period the jitter is measured against");
+  app.add_option("--duration-s", duration_s, "record this long (or until SIGINT / SIGTERM)")
+      ->check(cli::finite_range(1.0, 1e6));
+  app.add_option("--nominal-period-ms", period_ms, "the inceptor period the jitter is measured against")
+      ->check(cli::finite_range(0.1, 1000.0));
   app.add_option("--json", json_path, "write the summary here (also printed)");
-  CLI11_PARSE(app, argc, argv);
+  if (int rc = 0; !cli::parse(app, argc, argv, rc)) return rc;
   process::install_stop_signals();
 
   net::SteadyClock clock;

@@ -23,6 +23,7 @@
 #include <iostream>
 
 #include "inceptor/csv.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
 #include "pilcfd/common/units.hpp"
 #include "pilcfd/net/entities.hpp"
@@ -70,9 +71,10 @@ int main(int argc, char** argv) {
   double hold_s = 0.0;
   bool step_on_stdin = false;
   app.add_option("poses", file, "CSV of poses against time")->required()->check(CLI::ExistingFile);
-  app.add_option("--hold-s", hold_s, "keep publishing the last pose this long after the file ends");
+  app.add_option("--hold-s", hold_s, "keep publishing the last pose this long after the file ends")
+      ->check(cli::finite_range(0.0, 86400.0));
   app.add_flag("--step-on-stdin", step_on_stdin, "hold each row until a line arrives on stdin (times ignored)");
-  CLI11_PARSE(app, argc, argv);
+  if (int rc = 0; !cli::parse(app, argc, argv, rc)) return rc;
   try {
     auto poses = load(file);
     net::SteadyClock clock;

@@ -12,5 +12,7 @@ pilcfd_add_gtest(NAME test_cockpit_node SOURCES node_test.cpp
   LIBS pilcfd::cockpit pilcfd::net pilcfd::udp LABELS functional TIMEOUT 180)
 target_compile_definitions(test_cockpit_node PRIVATE
   PILCFD_COCKPIT="$<TARGET_FILE:pilcfd-cockpit>" PILCFD_SIM="$<TARGET_FILE:pilcfd-sim>"
-  PILCFD_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios" PILCFD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-add_dependencies(test_cockpit_node pilcfd-cockpit pilcfd-sim)
+  PILCFD_PILOT_LATENCY="$<TARGET_FILE:pilcfd-pilot-latency>" PILCFD_STATE_REPLAY="$<TARGET_FILE:pilcfd-state-replay>"
+  PILCFD_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios" PILCFD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PILCFD_REPO_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cockpit_node pilcfd-cockpit pilcfd-sim pilcfd-pilot-latency pilcfd-state-replay)

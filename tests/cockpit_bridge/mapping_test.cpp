@@ -145,6 +145,27 @@ TEST(Mapping, RefusalsNameTheFileAndTheKey) {
   }
 }
 
+TEST(Mapping, OneButtonForTwoModesIsRefused) {
+  // A press would request only one of them (issue 17): refused, naming both keys.
+  std::string why = refusal(edited("reset = 3", "reset = 0"));
+  EXPECT_NE(why.find("stick.toml"), std::string::npos) << why;
+  EXPECT_NE(why.find("buttons.reset"), std::string::npos) << why;
+  EXPECT_NE(why.find("buttons.freeze"), std::string::npos) << why;
+  // The same for a game controller's named buttons.
+  std::string gc = edited("[device]", "[device]\napi = \"gamecontroller\"");
+  for (const char* a : {"axis = 0", "axis = 1", "axis = 2", "axis = 3"}) {
+    const char* names[] = {"leftx", "lefty", "rightx", "righty"};
+    gc.replace(gc.find(a), std::string(a).size(), std::string("axis = \"") + names[a[7] - '0'] + "\"");
+  }
+  gc.replace(gc.find("freeze = 0"), 10, "freeze = \"a\"");
+  gc.replace(gc.find("reset = 3"), 9, "reset = \"b\"");
+  EXPECT_EQ(refusal(gc), "");
+  gc.replace(gc.find("reset = \"b\""), 11, "trim = \"a\"");
+  why = refusal(gc);
+  EXPECT_NE(why.find("buttons.trim"), std::string::npos) << why;
+  EXPECT_NE(why.find("buttons.freeze"), std::string::npos) << why;
+}
+
 TEST(Mapping, WrittenFileReadsBackTheSame) {
   Mapping m = parse_mapping(k_full, "stick.toml");
   m.device_name = "Quote \"and\" back\\slash";

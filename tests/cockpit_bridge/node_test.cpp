@@ -485,6 +485,16 @@ TEST(CockpitNode, FlightGearControlsStreamIsTheInceptorAndBadPacketsAreCounted) 
   EXPECT_EQ(c["udp_packets_rejected"], bad.size());
   EXPECT_EQ(last_telemetry->rejected_samples, bad.size());
   EXPECT_EQ(c["inceptor_losses"], 1u);
+  // The stop line gives the stream's own figures (issue 17: it printed an SDL
+  // read period of 0.0 ms that was never measured): 100 packets 20 ms apart.
+  const std::string stop = cockpit.line_starting("pilcfd-cockpit: stopped");
+  EXPECT_NE(stop.find("FlightGear controls: 100 packets received (mean period "), std::string::npos) << stop;
+  EXPECT_NE(stop.find(" 6 rejected"), std::string::npos) << stop;
+  EXPECT_EQ(stop.find("max period"), std::string::npos) << "no SDL device was read: " << stop;
+  EXPECT_EQ(stop.find("unknown devices"), std::string::npos) << "no SDL device was looked for: " << stop;
+  const auto at = stop.find("mean period ");
+  ASSERT_NE(at, std::string::npos) << stop;
+  EXPECT_NEAR(std::stod(stop.substr(at + 12)), 20.0, 2.0) << stop;
 }
 
 TEST(CockpitNode, UnknownDeviceIsRefusedOrWaitedForAndCounted) {
@@ -582,4 +592,68 @@ TEST(CockpitCalibrate, ScriptedSessionWritesTheMappingFile) {
                                                 "/calibration_script.csv 2>&1 < " + input});
   EXPECT_EQ(again.wait_exit(30s), 2);
   EXPECT_NE(again.output().find(out + ": exists; give --force"), std::string::npos) << again.output();
+}
+
+namespace {
+
+// Runs `exe args` through /bin/sh (exec: a signal reaches the program itself)
+// with stderr joined to stdout, so a test reads its messages.
+test::PeerProcess with_messages(const std::string& exe, const std::vector<std::string>& args) {
+  std::string cmd = "exec " + exe;
+  for (const auto& a : args) cmd += " '" + a + "'";
+  return test::PeerProcess("/bin/sh", {"-c", cmd + " 2>&1"});
+}
+
+}  // namespace
+
+// Issue 17: every number of the cockpit and its tools finite and in its
+// range, an unknown flag refused, all with exit status 2 at once
+// (--duration-s nan ran forever; --ig-rate-hz nan, --ig-delay-ms nan were taken).
+TEST(CockpitCommandLine, NonFiniteNumbersAndUnknownFlagsExit2) {
+  test::use_private_domain();
+  const std::string poses = std::string(PILCFD_REPO_DIR) + "/deploy/flightgear/poses.csv";
+  struct Case {
+    std::string exe;
+    std::vector<std::string> args;
+  };
+  const std::vector<Case> cases = {
+      {PILCFD_COCKPIT, {"--duration-s", "nan"}},
+      {PILCFD_COCKPIT, {"--duration-s", "inf"}},
+      {PILCFD_COCKPIT, {"--ig-rate-hz", "nan", "--duration-s", "1"}},
+      {PILCFD_COCKPIT, {"--ig-delay-ms", "nan", "--duration-s", "1"}},
+      {PILCFD_COCKPIT, {"--sample-lead-ms", "nan", "--duration-s", "1"}},
+      {PILCFD_COCKPIT, {"--cockpit-id", "1e12", "--duration-s", "1"}},
+      {PILCFD_COCKPIT, {"--bogus"}},
+      {PILCFD_COCKPIT, {"calibrate", "--out", "x.toml", "--step-timeout-s", "nan"}},
+      {PILCFD_COCKPIT, {"calibrate", "--out", "x.toml", "--device", "-1"}},
+      {PILCFD_COCKPIT, {"calibrate", "--bogus"}},
+      {PILCFD_PILOT_LATENCY, {"--duration-s", "nan"}},
+      {PILCFD_PILOT_LATENCY, {"--nominal-period-ms", "nan", "--duration-s", "1"}},
+      {PILCFD_PILOT_LATENCY, {"--bogus"}},
+      {PILCFD_STATE_REPLAY, {poses, "--hold-s", "nan"}},
+      {PILCFD_STATE_REPLAY, {poses, "--bogus"}},
+  };
+  for (const auto& c : cases) {
+    std::string line = std::filesystem::path(c.exe).filename().string();
+    for (const auto& a : c.args) line += " " + a;
+    auto p = with_messages(c.exe, c.args);
+    EXPECT_EQ(p.wait_exit(10s), 2) << line << ": " << p.output();
+  }
+  auto p = with_messages(PILCFD_COCKPIT, {"--ig-delay-ms", "nan"});
+  EXPECT_EQ(p.wait_exit(10s), 2);
+  EXPECT_NE(p.output().find("--ig-delay-ms"), std::string::npos) << "names the option: " << p.output();
+}
+
+// Issue 17: a --fg-controls port already taken is refused naming the flag and
+// the address (Asio's "bind: Address already in use" named neither), exit 2.
+TEST(CockpitNode, FgControlsPortInUseNamesTheFlag) {
+  test::use_private_domain();
+  boost::asio::io_context io;
+  net::UdpReceiver taken(io, {boost::asio::ip::make_address_v4("127.0.0.1"), 0}, [](auto, auto&) {});
+  const std::string listen = "127.0.0.1:" + std::to_string(taken.port());
+  auto p = with_messages(PILCFD_COCKPIT, {"--fg-controls", listen, "--duration-s", "5"});
+  EXPECT_EQ(p.wait_exit(20s), 2) << p.output();
+  EXPECT_NE(p.output().find("--fg-controls " + listen + ": cannot listen: Address already in use"),
+            std::string::npos)
+      << p.output();
 }
