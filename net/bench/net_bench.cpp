@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/percentile.hpp"
 #include "pilcfd/common/process.hpp"
 #include "pilcfd/net/entities.hpp"
@@ -351,13 +352,15 @@ int main(int argc, char** argv) {
   std::string role, case_name;
   std::size_t count = 0;
   app.add_flag("--json", json, "print the figures as JSON");
-  app.add_option("--small-samples", small_n, "round trips per small-sample case")->check(CLI::Range(10, 1000000));
-  app.add_option("--large-samples", large_n, "round trips per 11,000-point case")->check(CLI::Range(10, 100000));
-  app.add_option("--blocks", blocks, "alternating net/raw blocks")->check(CLI::Range(1, 100));
+  app.add_option("--small-samples", small_n, "round trips per small-sample case")
+      ->check(cli::finite_range(10, 1000000));
+  app.add_option("--large-samples", large_n, "round trips per 11,000-point case")
+      ->check(cli::finite_range(10, 100000));
+  app.add_option("--blocks", blocks, "alternating net/raw blocks")->check(cli::finite_range(1, 100));
   app.add_option("--role", role, "internal: echo side")->group("");
   app.add_option("--case", case_name, "internal")->group("");
-  app.add_option("--count", count, "internal")->group("");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--count", count, "internal")->group("")->check(cli::finite_range(0, 1e9));
+  if (int rc = 0; !cli::parse(app, argc, argv, rc)) return rc;
 
   try {
     if (!role.empty()) {

@@ -386,3 +386,15 @@ TEST_F(NetFunctional, TelemetryPublisherSendsWindowPercentilesAndRealTimeFactor)
   EXPECT_STREQ(counters[0].name, "exchanges");
   EXPECT_EQ(counters[0].value, 42u);
 }
+
+// Issue 17: pilcfd-net-bench's numbers finite and in range, an unknown flag
+// refused, with exit status 2 (CLI11's own codes, 105-114, before).
+TEST_F(NetFunctional, NetBenchRefusesBadNumbersAndUnknownFlagsWithStatus2) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"--blocks", "nan"}, {"--small-samples", "1e12"}, {"--large-samples", "inf"}, {"--blocks", "0"}, {"--bogus"},
+  };
+  for (const auto& args : cases) {
+    test::PeerProcess bench(PILCFD_NET_BENCH, args);
+    EXPECT_EQ(bench.wait_exit(10s), 2) << "pilcfd-net-bench " << args[0] << (args.size() > 1 ? " " + args[1] : "");
+  }
+}
