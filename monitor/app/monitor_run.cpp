@@ -104,6 +104,9 @@ int run_monitor(const RunOptions& o) {
   monitor::Metrics metrics(config, start_ns);
   std::mutex lock;
 
+  // Before the dashboard answers: a client that sees it up may stop the
+  // monitor at once, and that stop must be the clean one (summary, exit 0).
+  process::install_stop_signals();
   Dashboard dashboard(metrics, lock, clock, slices);
   std::unique_ptr<HttpServer> server;
   if (listen) {
@@ -130,7 +133,6 @@ int run_monitor(const RunOptions& o) {
   if (server) std::cerr << "; dashboard http://" << server->host() << ":" << server->port() << "/";
   std::cerr << std::endl;
 
-  process::install_stop_signals();
   const bool tty = !o.quiet && isatty(STDOUT_FILENO) == 1;
   const auto sample_period = seconds(k_sample_period_s);
   const auto csv_period = seconds(o.csv_period_s);
