@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "fdm/core/frames.hpp"
 #include "flight_run.hpp"
 #include "pilcfd/common/process.hpp"
+#include "pilcfd/common/run_folder.hpp"
 #include "pilcfd/common/units.hpp"
 #include "run_output.hpp"
 #include "sim_links.hpp"
@@ -377,19 +379,44 @@ void print_summary(const scenario::Scenario& sc, const nlohmann::json& summary, 
 
 }  // namespace
 
+namespace {
+
+// The run folder, checked before anything was flown (check_run_folder),
+// made or cleared now that the set-up has succeeded.
+void prepare_run_folder(const std::filesystem::path& dir, const FlyOptions& opt) {
+  if (opt.shared_out) {
+    check_run_folder(dir, opt);
+    std::filesystem::create_directories(dir);
+  } else {
+    files::prepare_run_folder(dir, opt.overwrite);
+  }
+}
+
+// "SIGTERM (signal 15)": the summary's error names the signal.
+std::string signal_text(int sig) {
+  const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : nullptr;
+  return (name ? std::string(name) + " (signal " : std::string("(signal ")) + std::to_string(sig) + ")";
+}
+
+}  // namespace
+
 int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pace& pace, const FlyOptions& opt) {
+  // Set-up: everything that can refuse the run does so before the run
+  // folder is made or cleared (a refused run leaves it as it was).
   scenario::FlightRun run(sc);  // trim and schedule: all up-front work, may throw before any output
   // The inflow part (one-way: opens and checks the database; a bad one is
   // refused here, before the run folder holds anything).
   std::unique_ptr<InflowPart> inflow;
   if (sc.coupling.mode == scenario::CouplingMode::oneway) inflow = std::make_unique<AirwakeSide>(sc, run);
-  scenario::RunOutput out(dir);
   net::SteadyClock wall;
   SimLinks links(wall);
   Pacer pacer(wall, pace, run.dt_s());
   if (sc.coupling.mode == scenario::CouplingMode::full) {
     inflow = std::make_unique<CoupledSide>(sc, run, links, wall, pace, opt);
   }
+  // From here on every end of the run goes through `out` (finish or fail).
+  prepare_run_folder(dir, opt);
+  scenario::RunOutput out(dir);
   std::cerr << "pilcfd-sim: " << sc.name << ": trimmed (" << run.trim().iterations << " iterations, residual "
             << run.trim().residual << "), flying " << sc.duration_s() << " s, pace " << pace.text
             << (inflow ? inflow->what() : std::string()) << ", DDS " << links.participant().config_origin() << " domain "
@@ -401,6 +428,7 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   bool paused = false;
   std::string stop_reason;
   const auto t_start = wall.now();
+  auto flushed_at = t_start;
   msg::AircraftState state{};
   auto summary_now = [&] {
     const double wall_s = std::chrono::duration<double>(wall.now() - t_start).count();
@@ -411,9 +439,15 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   };
   try {
     while (!run.done() && stop_reason.empty()) {
+      // The time history reaches the file at least once a wall-clock second
+      // (whole rows), so an interrupted or killed run keeps what it flew.
+      if (wall.now() - flushed_at >= 1s) {
+        out.flush();
+        flushed_at = wall.now();
+      }
       // 1 commands
       if (process::stop_requested()) {
-        stop_reason = "interrupted by signal " + std::to_string(process::stop_signal());
+        stop_reason = "interrupted by " + signal_text(process::stop_signal());
         break;
       }
       const SimLinks::Commands c = links.take_commands();
@@ -461,14 +495,21 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
       tel.set_counter("pilot_inputs_received", links.pilot_inputs_received());
       tel.tick(ns_of(r.t_s));
     }
+    // The end: the reply to the last request (coupled lockstep).
+    if (inflow) inflow->finish();
   } catch (const std::exception& e) {
-    out.fail(e.what(), summary_now());
+    // An error in the flight (or a failed write): the time history up to
+    // the last completed step and a summary naming the error.
+    try {
+      out.fail(e.what(), summary_now());
+    } catch (const std::exception& write_error) {
+      std::cerr << "pilcfd-sim: " << sc.name << ": " << write_error.what() << "\n";
+    }
     links.publish_stop(std::string("pilcfd-sim failed: ") + e.what(), run.time_s());
     throw;
   }
-  // The end: a last AircraftState in PHASE_ENDED, then CMD_STOP to every
-  // process of the topology (the CFD bridge and the monitor end with it).
-  if (inflow) inflow->finish();
+  // A last AircraftState in PHASE_ENDED, then CMD_STOP to every process of
+  // the topology (the CFD bridge and the monitor end with it).
   if (run.done()) {
     state.phase = pilcfd_msg_PHASE_ENDED;
     links.publish_state(state, run.time_s());
@@ -478,12 +519,28 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   links.telemetry().publish(ns_of(run.time_s()));
   if (!stop_reason.empty()) {
     out.fail(stop_reason, summary);
-    std::cerr << "pilcfd-sim: " << sc.name << ": " << stop_reason << "\n";
+    std::cerr << "pilcfd-sim: " << sc.name << ": " << stop_reason << "; the time history, " << out.rows()
+              << " rows up to t = " << run.time_s() << " s, is in " << (dir / "timeseries.csv").string() << "\n";
     return 4;
   }
   out.finish(summary);
   print_summary(sc, summary, dir, inflow.get());
   return summary["passed"].get<bool>() ? 0 : 1;
+}
+
+void check_run_folder(const std::filesystem::path& dir, const FlyOptions& opt) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (opt.shared_out) {
+    for (const char* f : k_run_folder_files) {
+      if (fs::exists(dir / f, ec)) {
+        throw files::RunFolderError((dir / f).string() + ": --shared-out: the folder already holds an earlier run's output");
+      }
+    }
+    return;
+  }
+  const bool usable = !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
+  if (!usable && !opt.overwrite) files::prepare_run_folder(dir, false);  // refuses, naming the folder and --overwrite
 }
 
 }  // namespace pilcfd::sim_app

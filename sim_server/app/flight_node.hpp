@@ -20,7 +20,8 @@
 //   5 flight     controller and RK4 over the step (scenario::FlightRun)
 //   6 loads      coupled: the blades' loads of the step's end onto the disk;
 //                one-way: the figures of the airwake (box coverage, hub perturbation)
-//   7 outputs    timeseries.csv row, AircraftState, Telemetry
+//   7 outputs    timeseries.csv row (whole rows reach the file at least once
+//                a wall-clock second), AircraftState, Telemetry
 // Exchange k is sent at t_k and flown on the reply to k-1 (the CFD computes
 // exchange k while the flight model flies it): a one-exchange lag.
 // Steps 2, 3 and 6 are the scenario's inflow part (none, AirwakeSide or
@@ -39,11 +40,29 @@ namespace pilcfd::sim_app {
 struct FlyOptions {
   double pilot_timeout_s = 0.25;      // PilotInput older than this is a lost inceptor
   double cfd_startup_timeout_s = 120; // coupled: the bridge must be up and answer the first request by then
+  bool overwrite = false;             // --overwrite: a run folder holding anything is cleared first
+  bool shared_out = false;            // --shared-out: the folder is the caller's (pilcfd run), made for this run
 };
 
-// Flies one scenario into `dir`; returns the exit status (0 passed, 1 a check
-// failed, 4 stopped by command). Throws before writing anything if the
-// scenario cannot be trimmed.
+// The files pilcfd-sim writes into a run folder (docs/run-folder.md).
+inline constexpr const char* k_run_folder_files[] = {
+    "summary.json", "timeseries.csv", "timeseries.csv.partial", "trim_sweep.csv",
+    "positions.png", "attitudes.png",  "controls.png",           "thrust.png"};
+
+// Refuses (files::RunFolderError, exit status 2) a run folder that holds
+// anything, unless opt.overwrite; with opt.shared_out, one that holds any of
+// pilcfd-sim's own files. Changes nothing: every folder of a call is checked
+// before the first is flown, and each is made or cleared only once its
+// scenario's set-up has succeeded.
+void check_run_folder(const std::filesystem::path& dir, const FlyOptions& opt);
+
+// Flies one scenario into `dir` (checked by check_run_folder; made or
+// cleared after the set-up: docs/run-folder.md); returns the exit status (0 passed, 1 a check failed,
+// 4 stopped before its end by a SimCommand or SIGINT / SIGTERM). A set-up
+// that fails (the trim, the airwake database) throws before the folder is
+// touched; an error in the flight (or a write) is thrown after summary.json
+// says it ("passed": false, "error") beside the time history up to the
+// last completed step.
 int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const scenario::Pace& pace,
         const FlyOptions& opt);
 

@@ -1,11 +1,16 @@
 // pilcfd-sim run: the command line. Flies scenarios headless (autopilot),
 // piloted or coupled to the CFD, each through the flight executive of
 // flight_node.hpp (its step order, pacing, DDS links and outputs), then
-// renders the plots (plots.hpp). Everything is checked before anything is flown.
+// renders the plots (plots.hpp). Everything is checked before anything is
+// flown: the scenarios, the options, and the run folders (each new or empty,
+// or cleared with --overwrite: docs/run-folder.md).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,8 +18,12 @@
 #include "commands.hpp"
 #include "flight_node.hpp"
 #include "plots.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
+#include "pilcfd/common/files.hpp"
+#include "pilcfd/common/run_folder.hpp"
 #include "pilcfd/common/units.hpp"
+#include "run_output.hpp"
 #include "pilcfd/net/clock.hpp"
 #include "trim_sweep_output.hpp"
 
@@ -33,10 +42,15 @@ struct RunOptions {
   FlyOptions fly;
 };
 
-int sweep(const scenario::Scenario& sc, const std::filesystem::path& dir) {
+int sweep(const scenario::Scenario& sc, const std::filesystem::path& dir, const FlyOptions& opt) {
   net::SteadyClock wall;
   auto t0 = wall.now();
   auto points = scenario::run_trim_sweep(sc);
+  if (opt.shared_out) {
+    std::filesystem::create_directories(dir);
+  } else {
+    files::prepare_run_folder(dir, opt.overwrite);
+  }
   auto j = scenario::write_trim_sweep(sc, points, dir, std::chrono::duration<double>(wall.now() - t0).count());
   std::cout << "pilcfd-sim: " << sc.name << ": " << (j["passed"].get<bool>() ? "PASSED" : "FAILED") << "  "
             << points.size() << " trims, power bucket at " << j["power_bucket_speed_kt"].get<double>() << " kt  -> "
@@ -49,6 +63,33 @@ int sweep(const scenario::Scenario& sc, const std::filesystem::path& dir) {
   return j["passed"].get<bool>() ? 0 : 1;
 }
 
+// --plots: the outcome goes into each flight's summary.json, written again
+// so that it stays the last file written; a failed plot is a failed run
+// ("passed": false, exit status 5).
+void record_plots(const std::vector<std::filesystem::path>& runs, const PlotOutcome& plots,
+                  const std::filesystem::path& where) {
+  static const char* const kinds[] = {"rendered", "skipped", "failed"};
+  for (const auto& dir : runs) {
+    nlohmann::json j;
+    {
+      std::ifstream in(dir / "summary.json");
+      if (!in) continue;  // a run that could not write its summary says so itself
+      j = nlohmann::json::parse(in, nullptr, false);
+    }
+    if (j.is_discarded()) continue;
+    j["plots"] = {{"outcome", kinds[plots.kind]}, {"folder", where.string()}, {"detail", plots.detail}};
+    if (plots.kind == PlotOutcome::failed) {
+      j["passed"] = false;
+      if (!j.contains("error")) j["error"] = "plotting failed: " + plots.detail;
+    }
+    try {
+      files::write_text_atomically(dir / "summary.json", j.dump(2) + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "pilcfd-sim: " << e.what() << " (the summary without the plots' outcome stays)\n";
+    }
+  }
+}
+
 }  // namespace
 
 CommandAction add_run_command(CLI::App& app) {
@@ -57,20 +98,26 @@ CommandAction add_run_command(CLI::App& app) {
   sub->add_option("scenario", opt->scenarios, "scenario TOML file(s); several are flown in turn and overlaid in the plots")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", opt->out, "run folder (default runs/<scenario name>; with several scenarios, a parent folder)");
-  sub->add_option("--pace", opt->pace, "lockstep | realtime | scaled:F");
+  sub->add_option("--out", opt->out,
+                  "run folder (default runs/<scenario name>; with several scenarios, a parent folder); "
+                  "each run folder must be new or empty");
+  sub->add_flag("--overwrite", opt->fly.overwrite, "clear a run folder that holds anything (an earlier run) first");
+  sub->add_flag("--shared-out", opt->fly.shared_out,
+                "one scenario, --out prepared for this run by the caller (pilcfd run), which keeps its own files "
+                "there: refused only when it already holds pilcfd-sim's outputs");
+  sub->add_option("--pace", opt->pace, "lockstep | realtime | scaled:F (F in [0.01, 1000])");
   sub->add_flag("--plots", opt->plots,
                 "render PNG plots (positions, attitudes, controls, thrust) with /usr/bin/python3 and matplotlib "
                 "(skipped, with the reason, where they are missing)");
   sub->add_option("--pilot-timeout-s", opt->fly.pilot_timeout_s, "PilotInput older than this is a lost inceptor")
-      ->check(CLI::Range(0.02, 5.0));
+      ->check(cli::finite_range(0.02, 5.0));
   sub->add_option("--rotor-height-over-R", opt->rotor_height_over_R,
                   "start with the main-rotor hub this many radii above the ground (overrides initial.height_ft; "
                   "the scenario needs a ground)")
-      ->check(CLI::Range(0.3, 20.0));
+      ->check(cli::finite_range(0.3, 20.0));
   sub->add_option("--cfd-startup-timeout-s", opt->fly.cfd_startup_timeout_s,
                   "coupled: the CFD bridge must match and answer the first exchange within this")
-      ->check(CLI::Range(1.0, 3600.0));
+      ->check(cli::finite_range(1.0, 3600.0));
   return [opt]() {
     // Everything is checked before anything is flown or written.
     scenario::Pace pace;
@@ -84,15 +131,35 @@ CommandAction add_run_command(CLI::App& app) {
       scenarios.push_back(scenario::load_scenario(f));
       scenario::apply_run_choices(scenarios.back(), {pace.paced(), opt->rotor_height_over_R});
     }
+    // Each scenario its own folder: two of the same name would share one.
+    std::map<std::string, std::string> files_by_name;
+    for (const auto& sc : scenarios) {
+      const auto [at, fresh] = files_by_name.emplace(sc.name, sc.file.string());
+      if (!fresh) {
+        throw std::invalid_argument("two scenarios are named \"" + sc.name + "\" (" + at->second + " and " +
+                                    sc.file.string() + "); each run needs its own folder (runs/<name>): rename one");
+      }
+    }
+    if (opt->fly.shared_out && (scenarios.size() != 1 || opt->out.empty() || opt->fly.overwrite)) {
+      throw std::invalid_argument("--shared-out: one scenario and --out, without --overwrite");
+    }
     std::vector<std::filesystem::path> dirs;
     for (const auto& sc : scenarios) {
       std::filesystem::path base = opt->out.empty() ? std::filesystem::path("runs") : std::filesystem::path(opt->out);
       dirs.push_back(scenarios.size() == 1 && !opt->out.empty() ? base : base / sc.name);
     }
+    for (const auto& d : dirs) check_run_folder(d, opt->fly);
+    // Each scenario is flown whatever became of the one before: every
+    // folder ends with its own summary.json.
     int rc = 0;
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
-      rc = std::max(rc, scenarios[i].sweep_speeds_mps.empty() ? fly(scenarios[i], dirs[i], pace, opt->fly)
-                                                              : sweep(scenarios[i], dirs[i]));
+      try {
+        rc = std::max(rc, scenarios[i].sweep_speeds_mps.empty() ? fly(scenarios[i], dirs[i], pace, opt->fly)
+                                                                : sweep(scenarios[i], dirs[i], opt->fly));
+      } catch (const std::exception& e) {
+        std::cerr << "pilcfd-sim: " << scenarios[i].name << ": " << e.what() << "\n";
+        rc = std::max(rc, cli::k_bad_input);
+      }
     }
     bool flights = std::any_of(scenarios.begin(), scenarios.end(),
                                [](const scenario::Scenario& s) { return s.sweep_speeds_mps.empty(); });
@@ -101,7 +168,9 @@ CommandAction add_run_command(CLI::App& app) {
       for (std::size_t i = 0; i < dirs.size(); ++i) {
         if (scenarios[i].sweep_speeds_mps.empty()) runs.push_back(dirs[i]);
       }
-      const PlotOutcome plots = render_plots(scenarios.size() == 1 ? dirs[0] : dirs[0].parent_path(), runs);
+      const std::filesystem::path where = scenarios.size() == 1 ? dirs[0] : dirs[0].parent_path();
+      const PlotOutcome plots = render_plots(where, runs);
+      record_plots(runs, plots, where);
       if (plots.kind == PlotOutcome::skipped) {
         std::cout << "pilcfd-sim: plots skipped: " << plots.detail << "\n";
       } else if (plots.kind == PlotOutcome::failed) {

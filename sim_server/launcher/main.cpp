@@ -201,8 +201,9 @@ std::unique_ptr<Child> start_monitor(const fs::path& dir) {
 // Step 3 of a run: the flight model.
 std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& dir, const scenario::Pace& pace,
                                  const Options& opt, const std::vector<std::string>& sim_extra_args) {
+  // --shared-out: the run folder is the launcher's (cfd/, sim.log), made for this run.
   std::vector<std::string> cmd = {PILCFD_SIM_EXE, "run", scenario_file.string(), "--pace", pace.text, "--out",
-                                  dir.string()};
+                                  dir.string(), "--shared-out"};
   if (opt.plots) cmd.push_back("--plots");
   for (const auto& a : sim_extra_args) cmd.push_back(a);
   return std::make_unique<Child>("sim", cmd, dir / "sim.log", std::string("  [sim] "));

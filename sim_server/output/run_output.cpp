@@ -1,6 +1,16 @@
 #include "run_output.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 #include "pilcfd/common/files.hpp"
@@ -26,63 +36,173 @@ const char* timeseries_header() {
          "position_error_ft,inceptor_hold,step_wall_s";
 }
 
+namespace {
+
+// Writes all of `data`, retrying short writes; returns the bytes written
+// and sets `err` (errno) when it stopped early.
+std::size_t write_all(int fd, const char* data, std::size_t size, int& err) {
+  std::size_t done = 0;
+  err = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, data + done, size - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      err = errno;
+      break;
+    }
+    if (n == 0) {
+      err = ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return done;
+}
+
+// The t_s column of a row (its first field).
+double row_time_s(std::string_view row) { return std::strtod(std::string(row.substr(0, row.find(','))).c_str(), nullptr); }
+
+}  // namespace
+
 RunOutput::RunOutput(std::filesystem::path dir) : m_dir(std::move(dir)) {
-  std::error_code ec;
-  std::filesystem::create_directories(m_dir, ec);
-  if (ec) {
-    throw std::runtime_error(m_dir.string() + ": cannot create the run folder: " + ec.message());
-  }
   m_partial = m_dir / "timeseries.csv.partial";
-  m_csv = std::fopen(m_partial.c_str(), "w");
-  if (m_csv == nullptr) {
-    throw std::runtime_error(m_partial.string() + ": cannot write");
+  m_fd = ::open(m_partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (m_fd < 0) {
+    throw RunOutputError(m_partial.string() + ": cannot write: " + std::strerror(errno));
   }
-  std::fprintf(m_csv, "%s\n", timeseries_header());
+  m_buffer = std::string(timeseries_header()) + "\n";
+  flush();  // the header: a live reader sees the columns at once
 }
 
 RunOutput::~RunOutput() {
-  if (m_csv != nullptr) {
-    std::fclose(m_csv);
-    std::filesystem::remove(m_partial);  // never finished: nothing half-written stays
+  if (m_fd < 0) return;
+  try {
+    flush();
+  } catch (const std::exception&) {
+    // Already cut back to whole rows; nothing more can be done here.
   }
+  ::close(m_fd);
 }
 
 void RunOutput::write_row(const StepRecord& r, double step_wall_s) {
+  if (!m_write_error.empty()) throw RunOutputError(m_write_error);
   const double d = u::deg_per_rad;
-  std::fprintf(m_csv,
-               "%.2f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.3f,%.2f,"
-               "%.5f,%s,%.4f,%.6f,%.6f,%.6f,%.4f,%d,%.3e\n",
-               r.t_s, phase_name(r.phase).c_str(), r.position_ned_m[0], r.position_ned_m[1], r.position_ned_m[2],
-               r.velocity_ned_mps[0], r.velocity_ned_mps[1], r.velocity_ned_mps[2], r.euler_rad[0] * d,
-               r.euler_rad[1] * d, r.euler_rad[2] * d, r.rates_radps[0] * d, r.rates_radps[1] * d,
-               r.rates_radps[2] * d, r.controls_pct[0], r.controls_pct[1], r.controls_pct[2], r.controls_pct[3],
-               r.thrust_N, r.power_W, r.rotor_speed_radps,
-               inflow_source_name(r.inflow_source), r.cfd_staleness_s,
-               r.reference_ned_m[0],
-               r.reference_ned_m[1], r.reference_ned_m[2], u::m_to_ft(r.position_error_m), r.inceptor_hold ? 1 : 0,
-               step_wall_s);
+  char line[1024];
+  const int n = std::snprintf(
+      line, sizeof line,
+      "%.2f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.3f,%.2f,"
+      "%.5f,%s,%.4f,%.6f,%.6f,%.6f,%.4f,%d,%.3e\n",
+      r.t_s, phase_name(r.phase).c_str(), r.position_ned_m[0], r.position_ned_m[1], r.position_ned_m[2],
+      r.velocity_ned_mps[0], r.velocity_ned_mps[1], r.velocity_ned_mps[2], r.euler_rad[0] * d, r.euler_rad[1] * d,
+      r.euler_rad[2] * d, r.rates_radps[0] * d, r.rates_radps[1] * d, r.rates_radps[2] * d, r.controls_pct[0],
+      r.controls_pct[1], r.controls_pct[2], r.controls_pct[3], r.thrust_N, r.power_W, r.rotor_speed_radps,
+      inflow_source_name(r.inflow_source), r.cfd_staleness_s, r.reference_ned_m[0], r.reference_ned_m[1],
+      r.reference_ned_m[2], u::m_to_ft(r.position_error_m), r.inceptor_hold ? 1 : 0, step_wall_s);
+  if (n < 0 || static_cast<std::size_t>(n) >= sizeof line) {
+    throw RunOutputError(m_partial.string() + ": a row at t = " + std::to_string(r.t_s) + " s does not fit");
+  }
+  m_buffer.append(line, static_cast<std::size_t>(n));
+  ++m_rows;
+  m_buffer_last_t_s = r.t_s;
+  // A bound on memory between the caller's flushes (lockstep runs fast).
+  if (m_buffer.size() > (1u << 20)) flush();
+}
+
+void RunOutput::flush() {
+  if (!m_write_error.empty()) throw RunOutputError(m_write_error);
+  if (m_buffer.empty()) return;
+  int err = 0;
+  const std::size_t done = write_all(m_fd, m_buffer.data(), m_buffer.size(), err);
+  if (err == 0) {
+    m_bytes_written += done;
+    m_rows_written = m_rows;
+    if (m_buffer_last_t_s) m_last_t_s = m_buffer_last_t_s;
+    m_buffer.clear();
+    return;
+  }
+  // Keep the whole rows that reached the file, cut off the rest.
+  const std::string_view written(m_buffer.data(), done);
+  const std::size_t last_newline = written.rfind('\n');
+  const std::size_t keep = last_newline == std::string_view::npos ? 0 : last_newline + 1;
+  const std::string_view kept = written.substr(0, keep);
+  std::uint64_t kept_rows = static_cast<std::uint64_t>(std::count(kept.begin(), kept.end(), '\n'));
+  if (m_bytes_written == 0 && kept_rows > 0) --kept_rows;  // the header is not a row
+  if (kept_rows > 0) {
+    const std::string_view body = kept.substr(0, kept.size() - 1);
+    m_last_t_s = row_time_s(body.substr(body.rfind('\n') + 1));
+  }
+  m_bytes_written += keep;
+  m_rows_written += kept_rows;
+  m_rows = m_rows_written;
+  m_buffer.clear();
+  if (::ftruncate(m_fd, static_cast<off_t>(m_bytes_written)) != 0 ||
+      ::lseek(m_fd, static_cast<off_t>(m_bytes_written), SEEK_SET) < 0) {
+    // The file may end in a part of a row; said in the error.
+    m_write_error = m_partial.string() + ": write failed: " + std::strerror(err) +
+                    " (and it could not be cut back to whole rows: " + std::strerror(errno) + ")";
+  } else {
+    m_write_error = m_partial.string() + ": write failed: " + std::strerror(err) + " (kept: " +
+                    std::to_string(m_rows_written) + " whole rows)";
+  }
+  throw RunOutputError(m_write_error);
+}
+
+void RunOutput::close(nlohmann::json& summary) {
+  if (m_fd < 0) throw std::logic_error("RunOutput: finished twice");
+  try {
+    flush();
+  } catch (const RunOutputError&) {
+    // The whole rows that reached the file stay; the summary says how many.
+  }
+  const bool synced = ::fsync(m_fd) == 0;
+  const int sync_errno = errno;
+  ::close(m_fd);
+  m_fd = -1;
+  if (!synced && m_write_error.empty()) {
+    m_write_error = m_partial.string() + ": write failed: " + std::strerror(sync_errno);
+  }
+  summary["timeseries"] = {{"file", "timeseries.csv"},
+                           {"rows", m_rows_written},
+                           {"last_t_s", m_last_t_s ? nlohmann::json(*m_last_t_s) : nlohmann::json()}};
+  if (!m_write_error.empty()) summary["timeseries"]["error"] = m_write_error;
+  files::commit(m_partial, m_dir / "timeseries.csv");
 }
 
 void RunOutput::write_summary(const nlohmann::json& summary) {
-  files::write_text_atomically(m_dir / "summary.json", summary.dump(2) + "\n");
+  try {
+    files::write_text_atomically(m_dir / "summary.json", summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    // No summary: the time history goes back under its live name, so that a
+    // final timeseries.csv always has a summary.json beside it.
+    std::error_code ec;
+    std::filesystem::rename(m_dir / "timeseries.csv", m_partial, ec);
+    std::ostringstream os;
+    os << e.what() << "; no summary.json was written; the time history (" << m_rows_written << " whole rows"
+       << (m_last_t_s ? ", up to t = " + std::to_string(*m_last_t_s) + " s" : std::string()) << ") is in "
+       << (ec ? (m_dir / "timeseries.csv").string() : m_partial.string());
+    throw RunOutputError(os.str());
+  }
 }
 
-void RunOutput::finish(const nlohmann::json& summary) {
-  if (std::fclose(m_csv) != 0) {
-    m_csv = nullptr;
-    throw std::runtime_error(m_partial.string() + ": write failed");
+void RunOutput::finish(nlohmann::json summary) {
+  close(summary);
+  if (m_write_error.empty()) {
+    write_summary(summary);
+    return;
   }
-  m_csv = nullptr;
-  files::commit(m_partial, m_dir / "timeseries.csv");
-  write_summary(summary);
+  // The last rows could not be written: a failed run, said in both places.
+  summary["passed"] = false;
+  summary["error"] = m_write_error;
+  try {
+    write_summary(summary);
+  } catch (const RunOutputError& e) {
+    throw RunOutputError(m_write_error + "; " + e.what());
+  }
+  throw RunOutputError(m_write_error + "; summary.json says so");
 }
 
 void RunOutput::fail(const std::string& error, nlohmann::json summary) {
-  if (m_csv != nullptr) {
-    std::fclose(m_csv);
-    m_csv = nullptr;
-    std::filesystem::remove(m_partial);
-  }
+  close(summary);
   summary["passed"] = false;
   summary["error"] = error;
   write_summary(summary);

@@ -1,5 +1,6 @@
 #include "scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -181,6 +182,15 @@ Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& opt
   // The CFD half (pilcfd-cfd-solver reads it strictly) is left to it.
   scenario_file::leave_to_other_reader(root, scenario_file::Owner::flight);
   s.name = root.string(section("name"));
+  // The name is the run folder's (runs/<name>): one plain folder name, so a
+  // run never writes outside runs/.
+  if (s.name.empty() || s.name == "." || s.name.find("..") != std::string::npos ||
+      s.name.find_first_of("/\\:") != std::string::npos ||
+      std::any_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; })) {
+    throw root.error(section("name"), "'" + s.name +
+                                          "' is not a plain folder name (the run folder is runs/<name>): not empty, "
+                                          "without '..', '/', '\\', ':' or control characters");
+  }
   s.description = root.string_or(section("description"), "");
 
   Table aircraft = root.table(section("aircraft"));

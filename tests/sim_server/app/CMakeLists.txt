@@ -22,3 +22,12 @@ target_compile_definitions(test_sim_pacing PRIVATE
 add_dependencies(test_sim_pacing pilcfd-sim)
 add_executable(pilcfd-pacing-probe pacing_probe_main.cpp)
 target_link_libraries(pilcfd-pacing-probe PRIVATE pilcfd::net pilcfd_warnings)
+
+# The run folder's contract seen from outside (docs/run-folder.md): earlier
+# runs refused, names, SIGINT / SIGTERM by PID, a full disk (a small tmpfs,
+# skipped where it cannot be mounted), failed plots.
+pilcfd_add_gtest(NAME test_sim_run_folder SOURCES run_folder_test.cpp LIBS nlohmann_json::nlohmann_json
+  LABELS regression TIMEOUT 300)
+target_compile_definitions(test_sim_run_folder PRIVATE
+  PILCFD_SIM="$<TARGET_FILE:pilcfd-sim>" PILCFD_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(test_sim_run_folder pilcfd-sim)

@@ -136,6 +136,7 @@ TEST(SimCli, LinearizeAndBench) {
 TEST(SimCli, RunWithoutMatplotlibCompletesAndSaysThePlotsWereSkipped) {
   // A matplotlib that cannot be imported, first on the Python path.
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_cli_no_matplotlib";
+  std::filesystem::remove_all(dir);  // a run folder must be new or empty
   std::filesystem::create_directories(dir / "fake" / "matplotlib");
   std::ofstream(dir / "fake" / "matplotlib" / "__init__.py") << "raise ImportError('matplotlib hidden by the test')\n";
   const std::string scenario = std::string(PILCFD_SCENARIOS) + "/hover_hold.toml";
