@@ -14,6 +14,7 @@
 #include "fdm/trim/linearize.hpp"
 #include "fdm/trim/modes.hpp"
 #include "fdm/trim/trim.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/files.hpp"
 #include "pilcfd/common/units.hpp"
 
@@ -47,33 +48,34 @@ struct ConditionOptions {
     sub.add_option("--aircraft", aircraft, "aircraft folder holding aircraft.toml (e.g. data/uh60a)")
         ->required()
         ->check(CLI::ExistingDirectory);
-    auto* speed = sub.add_option("--speed-kt", speed_kt, "horizontal true airspeed, kt")->check(CLI::Range(0.0, 170.0));
+    auto* speed = sub.add_option("--speed-kt", speed_kt, "horizontal true airspeed, kt")->check(cli::finite_range(0.0, 170.0));
     if (speed_required) {
       speed->required();
     }
     sub.add_option("--climb-fpm", climb_fpm, "rate of climb, ft/min (negative: descent)")
-        ->check(CLI::Range(-2000.0, 2000.0));
-    sub.add_option("--altitude-ft", altitude_ft, "pressure altitude, ft")->check(CLI::Range(-1000.0, 15000.0));
+        ->check(cli::finite_range(-2000.0, 2000.0));
+    sub.add_option("--altitude-ft", altitude_ft, "pressure altitude, ft")->check(cli::finite_range(-1000.0, 15000.0));
     sub.add_option("--sideslip-deg", sideslip_deg, "sideslip, deg (positive: moving to the right of the nose)")
-        ->check(CLI::Range(-30.0, 30.0));
-    sub.add_option("--heading-deg", heading_deg, "heading, deg")->check(CLI::Range(-360.0, 360.0));
+        ->check(cli::finite_range(-30.0, 30.0));
+    sub.add_option("--heading-deg", heading_deg, "heading, deg")->check(cli::finite_range(-360.0, 360.0));
     sub.add_option("--turn-rate-degps", turn_rate_degps, "steady turn rate, deg/s (positive: right)")
-        ->check(CLI::Range(-20.0, 20.0));
+        ->check(cli::finite_range(-20.0, 20.0));
     sub.add_option("--height-agl-ft", height_agl_ft,
                    "main-rotor hub height above flat ground, ft (ground effect); omit: out of ground effect")
-        ->check(CLI::Range(13.0, 2000.0));
+        ->check(cli::finite_range(13.0, 2000.0));
     sub.add_option("--density-altitude-ft", density_altitude_ft,
                    "density altitude, ft (air density of this ISA altitude; omit: ISA at --altitude-ft)")
-        ->check(CLI::Range(-2000.0, 20000.0));
+        ->check(cli::finite_range(-2000.0, 20000.0));
     sub.add_option("--wind-speed-kt", wind_speed_kt, "steady horizontal wind, kt (the airspeed is relative to the air)")
-        ->check(CLI::Range(0.0, 60.0));
+        ->check(cli::finite_range(0.0, 60.0));
     sub.add_option("--wind-from-deg", wind_from_deg, "direction the wind blows from, deg true (0: from the north)")
-        ->check(CLI::Range(0.0, 360.0));
+        ->check(cli::finite_range(0.0, 360.0));
     sub.add_option("--loading", loading,
                    "mass set of the aircraft file (mass.name or a mass.loading[].name, e.g. public_16400); "
                    "omit: the [mass] set");
     sub.add_option("--weight-lb", weight_lb,
-                   "gross weight, lb (range from the aircraft file; the CG and inertias of the loading are kept)");
+                   "gross weight, lb (range from the aircraft file; the CG and inertias of the loading are kept)")
+        ->check(cli::finite_range(1.0, 1e6));
     sub.add_option("--max-iterations", max_iterations, "Newton iterations per start")->check(CLI::Range(1, 200));
     sub.add_flag("--json", json, "print JSON");
   }

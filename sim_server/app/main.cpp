@@ -1,5 +1,6 @@
 // pilcfd-sim: the flight-dynamics host. Thin: parses the command line and
-// calls the fdm library; every subcommand validates its inputs before work.
+// calls the fdm library; every subcommand validates its inputs before work
+// (a refused command line exits 2: pilcfd::cli).
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pilcfd/common/cli.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"pilcfd-sim: UH-60A flight-dynamics host (trim, linearisation, benchmark, scenario runs)"};
@@ -22,11 +24,8 @@ int main(int argc, char** argv) {
   add(&pilcfd::sim_app::add_linearize_command);
   add(&pilcfd::sim_app::add_bench_command);
   add(&pilcfd::sim_app::add_run_command);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  int rc = 0;
+  if (!pilcfd::cli::parse(app, argc, argv, rc)) return rc;  // a refused command line: 2; --help: 0
   try {
     for (auto& [sub, action] : commands) {
       if (sub->parsed()) {
@@ -35,7 +34,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     std::cerr << "pilcfd-sim: " << e.what() << "\n";
-    return 2;
+    return pilcfd::cli::k_bad_input;
   }
   return 1;
 }

@@ -4,7 +4,8 @@
 //
 //   pilcfd-pitch-budget --aircraft data/uh60a --loading public_16400 [--from-kt 0 --to-kt 140 --step-kt 10] [--json]
 //
-// Exit 0: every trim converged; 2: bad input (file, key, range); 3: a trim
+// Exit 0: every trim converged; 2: bad input (the command line: an unknown
+// option, a number not finite or out of range; a file, key or range); 3: a trim
 // did not converge (the table is still printed, the failed speeds marked).
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "fdm/aircraft/model.hpp"
 #include "fdm/trim/pitch_budget.hpp"
 #include "fdm/trim/trim.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/units.hpp"
 
 namespace {
@@ -93,16 +95,14 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingDirectory);
   app.add_option("--loading", loading, "mass set of the aircraft file (e.g. public_16400); omit: the [mass] set");
-  app.add_option("--weight-lb", weight_lb, "gross weight, lb (the CG and inertias of the loading are kept)");
-  app.add_option("--from-kt", from_kt, "first speed, kt")->check(CLI::Range(0.0, 170.0));
-  app.add_option("--to-kt", to_kt, "last speed, kt")->check(CLI::Range(0.0, 170.0));
-  app.add_option("--step-kt", step_kt, "speed step, kt")->check(CLI::Range(1.0, 170.0));
+  app.add_option("--weight-lb", weight_lb, "gross weight, lb (the CG and inertias of the loading are kept)")
+      ->check(pilcfd::cli::finite_range(1.0, 1e6));
+  app.add_option("--from-kt", from_kt, "first speed, kt")->check(pilcfd::cli::finite_range(0.0, 170.0));
+  app.add_option("--to-kt", to_kt, "last speed, kt")->check(pilcfd::cli::finite_range(0.0, 170.0));
+  app.add_option("--step-kt", step_kt, "speed step, kt")->check(pilcfd::cli::finite_range(1.0, 170.0));
   app.add_flag("--json", as_json, "print JSON");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  int rc = 0;
+  if (!pilcfd::cli::parse(app, argc, argv, rc)) return rc;  // a refused command line: 2; --help: 0
   if (to_kt < from_kt) {
     std::cerr << "pilcfd-pitch-budget: --to-kt (" << to_kt << ") is below --from-kt (" << from_kt << ")\n";
     return 2;

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
+#include <vector>
 
 namespace {
 struct CliRun {
@@ -161,4 +163,66 @@ TEST(SimCli, RunRendersThePlotsWithTheScriptBesideTheExecutable) {
   for (const char* png : {"positions.png", "attitudes.png", "controls.png", "thrust.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / png)) << png;
   }
+}
+
+// Issue 17: `--speed-kt nan` gave a "converged" trim at 0 kt and exit 0.
+// Every numeric option of every subcommand: a finite number in its range, or
+// exit 2 naming the option; an unknown flag exits 2 too (not CLI11's 105-114).
+TEST(SimCli, NanInfinityAndOutOfRangeNumbersAreRefusedWithStatus2) {
+  const std::string trim = "trim " + aircraft + " --speed-kt 0";
+  const std::filesystem::path never = std::filesystem::path(::testing::TempDir()) / "pilcfd_cli_never_written";
+  std::filesystem::remove_all(never);
+  const std::string run = "run " + std::string(PILCFD_SCENARIOS) + "/hover_hold.toml --out " + never.string();
+  struct Case {
+    std::string args, option;
+  };
+  std::vector<Case> cases = {
+      {"trim " + aircraft + " --speed-kt nan", "--speed-kt"},
+      {"linearize " + aircraft + " --speed-kt nan", "--speed-kt"},
+      {"linearize " + aircraft + " --speed-kt inf", "--speed-kt"},
+      {"bench " + aircraft + " --steps -3", "--steps"},
+      {"bench " + aircraft + " --steps nan", "--steps"},
+      {run + " --pilot-timeout-s nan", "--pilot-timeout-s"},
+      {run + " --rotor-height-over-R nan", "--rotor-height-over-R"},
+      {run + " --cfd-startup-timeout-s inf", "--cfd-startup-timeout-s"},
+      {run + " --pace scaled:nan", "--pace"},
+  };
+  for (const char* opt : {"--climb-fpm", "--altitude-ft", "--sideslip-deg", "--heading-deg", "--turn-rate-degps",
+                          "--height-agl-ft", "--density-altitude-ft", "--wind-speed-kt", "--wind-from-deg",
+                          "--weight-lb", "--max-iterations"}) {
+    cases.push_back({trim + " " + opt + " nan", opt});
+    cases.push_back({trim + " " + opt + " -inf", opt});
+    cases.push_back({trim + " " + opt + " 1e300", opt});
+  }
+  for (const auto& c : cases) {
+    const CliRun r = run_env("PILCFD_DDS_DOMAIN=" + std::to_string(1 + getpid() % 200), c.args);
+    EXPECT_EQ(r.rc, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.option), std::string::npos) << c.args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(never)) << "a refused command line writes nothing";
+  for (const std::string& args : {trim + " --no-such-flag", std::string("fly"), std::string(""), run + " --bogus 3"}) {
+    const CliRun r = run_env("", args);
+    EXPECT_EQ(r.rc, 2) << args << "\n" << r.out;
+  }
+  EXPECT_EQ(run_env("", "--help").rc, 0);
+  EXPECT_EQ(run_env("", "trim --help").rc, 0);
+}
+
+TEST(SimCli, PitchBudgetRefusesNanAndUnknownFlagsWithStatus2) {
+  const auto budget = [](const std::string& args) {
+    const std::string cmd = std::string(PILCFD_PITCH_BUDGET_EXE) + " " + args + " 2>&1";
+    CliRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
+    r.rc = WEXITSTATUS(pclose(p));
+    return r;
+  };
+  for (const char* opt : {"--from-kt nan", "--to-kt inf", "--step-kt nan", "--step-kt 0", "--weight-lb nan"}) {
+    const CliRun r = budget(aircraft + " " + opt);
+    EXPECT_EQ(r.rc, 2) << opt << "\n" << r.out;
+    EXPECT_NE(r.out.find(std::string(opt).substr(0, std::string(opt).find(' '))), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(budget(aircraft + " --no-such-flag").rc, 2);
+  EXPECT_EQ(budget("--help").rc, 0);
 }
