@@ -1,6 +1,7 @@
 #pragma once
 // Component 1: atmosphere. ISA troposphere and lower stratosphere
-// (ICAO Doc 7488): T = T0 + dT - 0.0065 h below 11 km, isothermal above,
+// (ICAO Doc 7488, computed in pilcfd/common/isa.hpp: the one air of a run,
+// which the CFD of a coupled case reads too): T = T0 + dT - 0.0065 h below 11 km, isothermal above,
 // p from the hydrostatic law with the standard lapse, rho = p / (R T),
 // a = sqrt(gamma R T). An optional density altitude replaces the altitude
 // for the density only (a hot-day / high-field condition). Wind is a steady
