@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "grid/axis.hpp"
 #include "pilcfd/common/config.hpp"
+#include "pilcfd/common/isa.hpp"
 #include "pilcfd/common/scenario_sections.hpp"
 #include "pilcfd/common/units.hpp"
 
@@ -71,15 +73,28 @@ Domain domain_of(const CaseConfig& c) {
 }
 
 // 1 [environment]: the CFD's air and its far-field wind (the flight side's
-// keys are left to it by leave_to_other_reader).
-void read_environment(const Table& env, CaseConfig& c) {
-  c.flow.density_kgpm3 = env.number_or(environment_key("density_kgpm3"), 1.225, 0.5, 1.5);
-  c.flow.nu_m2ps = env.number_or(environment_key("kinematic_viscosity_m2ps"), 1.5e-5, 0.0, 10.0);
+// keys are left to it by leave_to_other_reader). A standalone case gives its
+// own air (density_kgpm3, kinematic_viscosity_m2ps) and wind direction
+// (wind_over_deck_deg); a coupled case has one air and one wind, the flight
+// model's: the wind from wind_speed_kt and wind_from_deg here, the air in
+// read_coupling (it needs the rotor's start altitude). refuse_unused_by_run
+// has already refused the standalone keys in a coupled case.
+void read_environment(const Table& env, bool coupled, CaseConfig& c) {
   const double wind_mps = units::kt_to_mps(env.number_or(environment_key("wind_speed_kt"), 0.0, 0.0, 100.0));
-  const double wod = units::deg_to_rad(env.number_or(environment_key("wind_over_deck_deg"), 0.0, -180.0, 180.0));
-  // Wind from the bow direction (North) turned by the wind-over-deck angle
-  // toward starboard (East): it blows toward (cos, -sin) in CFD x, y.
-  c.bc.wind_mps = {wind_mps * std::cos(wod), -wind_mps * std::sin(wod), 0.0};
+  double from_rad = 0.0;
+  if (coupled) {
+    // The flight side's key and range (sim_server/scenario/scenario.cpp); the
+    // NED wind fdm::wind_from makes of it, (-cos, -sin, 0) x speed, is
+    // (cos, -sin, 0) x speed in the CFD frame (x = -North, y = East, z = up).
+    from_rad = units::deg_to_rad(env.number_or(environment_key("wind_from_deg"), 0.0, 0.0, 360.0));
+  } else {
+    c.flow.density_kgpm3 = env.number_or(environment_key("density_kgpm3"), 1.225, 0.5, 1.5);
+    c.flow.nu_m2ps = env.number_or(environment_key("kinematic_viscosity_m2ps"), 1.5e-5, 0.0, 10.0);
+    from_rad = units::deg_to_rad(env.number_or(environment_key("wind_over_deck_deg"), 0.0, -180.0, 180.0));
+  }
+  // Wind from the bow direction (North) turned by the angle toward
+  // starboard (East): it blows toward (cos, -sin) in CFD x, y.
+  c.bc.wind_mps = {wind_mps * std::cos(from_rad), -wind_mps * std::sin(from_rad), 0.0};
 }
 
 // 2 [cfd.grid]: the axes (stretched from a uniform core, or node lists from
@@ -299,20 +314,26 @@ void read_output(const Table& out, const Domain& domain, CaseConfig& c) {
   }
 }
 
-// 9 [coupling] of a coupled case: the exchange interval and the rotor at its
-// start position (from [initial] and the aircraft data).
+// 0 The run the file describes: coupled (coupling.mode = "full") or a
+// standalone CFD case (no [coupling], or mode = "none"); "oneway" is refused
+// (the CFD is not in the loop of a one-way flight).
+bool coupled_case(const Table& root) {
+  const auto cpl = root.table_opt(section("coupling"));
+  if (!cpl) return false;
+  const std::string mode = cpl->choice_or("mode", "none", {"none", "oneway", "full"});
+  if (mode == "oneway")
+    throw cpl->error("mode", "\"oneway\" flies on a precomputed airwake database (coupling.airwake_file, made by the CFD "
+                             "case coupling.airwake_case): run the CFD on that case; the CFD is in the loop only with \"full\"");
+  return mode == "full";
+}
+
+// 9 [coupling] of a coupled case: the exchange interval, the rotor at its
+// start position (from [initial] and the aircraft data) and the air there.
 void read_coupling(const Table& root, const Table& cpl, CaseConfig& c) {
   CouplingSpec& k = c.coupling;
-  k.mode = cpl.choice_or("mode", "none", {"none", "oneway", "full"});
+  k.mode = "full";  // coupled_case: read only then
+  k.enabled = true;
   k.timeout_s = cpl.number_or("cfd_timeout_s", 5.0, 0.1, 600.0);
-  if (k.mode == "oneway")
-    throw cpl.error("mode", "\"oneway\" flies on a precomputed airwake database (coupling.airwake_file, made by the CFD "
-                            "case coupling.airwake_case): run the CFD on that case; the CFD is in the loop only with \"full\"");
-  k.enabled = k.mode == "full";
-  if (!k.enabled) return;
-  if (root.has(section("sources")))
-    throw root.error("sources", "a coupled case ([coupling] mode = \"" + k.mode +
-                                    "\") takes its sources from RotorSources; [sources] is for standalone runs only");
   const long long every = cpl.integer_or("exchange_every_steps", 2, 1, 10000);
   k.exchange_s = static_cast<double>(every) * kFlightStepS;
   const double ratio = k.exchange_s / c.dt_s;
@@ -329,8 +350,6 @@ void read_coupling(const Table& root, const Table& cpl, CaseConfig& c) {
   k.n_psi = static_cast<int>(cpl.integer_or("disk_n_psi", 24, 1, 720));
   k.n_r = static_cast<int>(cpl.integer_or("disk_n_r", 20, 1, 200));
   const Table env = root.table(section("environment"));
-  if (!env.has(environment_key("density_kgpm3")) && env.number_or(environment_key("altitude_ft"), 0.0, -1e5, 1e5) != 0.0)
-    throw env.error("density_kgpm3", "a coupled case above sea level must give the flight model's air density (the CFD would use 1.225)");
 
   const Table aircraft = root.table(section("aircraft"));
   const Table data = Table::load(aircraft.file_path("data_dir") / "aircraft.toml");
@@ -348,6 +367,18 @@ void read_coupling(const Table& root, const Table& cpl, CaseConfig& c) {
   } else {
     k.hub_m = {0.0, 0.0, ft_to_m(init.number("height_ft", -1e5, 1e5)) + hub_above_cg_m};
   }
+  // The air: the flight model's at the CG's start altitude (its density
+  // altitude when the scenario gives one), from the same ISA
+  // (pilcfd/common/isa.hpp); the CFD is incompressible, so this one density
+  // holds for the run (the flight model's own changes with its altitude:
+  // 0.3 % per 100 ft without a density altitude).
+  std::optional<double> density_altitude_m;
+  if (env.has(environment_key("density_altitude_ft")))
+    density_altitude_m = ft_to_m(env.number(environment_key("density_altitude_ft"), -2'000, 20'000));
+  k.cg_altitude_m = ft_to_m(env.number_or(environment_key("altitude_ft"), 0.0, -1e5, 1e5)) + k.hub_m[2] - hub_above_cg_m;
+  const isa::Air air = isa::air(k.cg_altitude_m, density_altitude_m);
+  c.flow.density_kgpm3 = air.density_kgpm3;
+  c.flow.nu_m2ps = air.kinematic_viscosity_m2ps;
 
   // The rotor's source region must lie in the domain: the disk plus the
   // Gaussian reach horizontally, the reach vertically; below a wall z_min
@@ -425,7 +456,10 @@ CaseConfig load_case(const std::filesystem::path& file) {
   CaseConfig c;
   c.file = file;
   scenario_file::leave_to_other_reader(root, scenario_file::Owner::cfd);
-  read_environment(root.table(section("environment")), c);  // 1 air and wind
+  const bool coupled = coupled_case(root);                                              // 0 the run, and
+  scenario_file::refuse_unused_by_run(root, coupled ? scenario_file::Run::coupled : scenario_file::Run::cfd,
+                                      coupled ? "full" : "none");                       //   what it does not use
+  read_environment(root.table(section("environment")), coupled, c);                     // 1 air and wind
   const Table cfd = root.table(section("cfd"));
   read_grid(cfd.table("grid"), c);                          // 2 grid
   read_numerics(cfd.table("numerics"), c);                  // 3 numerics
@@ -435,7 +469,7 @@ CaseConfig load_case(const std::filesystem::path& file) {
   if (auto src = root.table_opt(section("sources"))) read_sources(*src, domain, c);    // 6 sources
   if (auto out = cfd.table_opt("output")) read_output(*out, domain, c);                // 7 output
   root.finish();                                                                       // 8 unknown keys
-  if (auto cpl = root.table_opt(section("coupling"))) read_coupling(root, *cpl, c);    // 9 coupling
+  if (coupled) read_coupling(root, root.table(section("coupling")), c);                 // 9 coupling, its air
   check_memory(cfd.table("grid"), c);                                                  // 10 memory
   check_cfl(cfd.table("numerics"), c);                                                 // 11 CFL estimate
   return c;

@@ -52,6 +52,9 @@ struct CouplingSpec {
   // the normal (2.63 eps); the disk's shape (for the coupling bench's
   // stand-in of the flight model).
   std::array<double, 3> hub_m{};
+  // MSL altitude of the CG at the start: the CFD's density and viscosity
+  // are the flight model's ISA air there (or at its density altitude).
+  double cg_altitude_m = 0.0;
   double radius_m = 0.0;
   double reach_m = 0.0;
   double eps_m = 0.0;
@@ -91,9 +94,12 @@ struct CaseConfig {
 };
 
 // Reads and checks the file; throws config::ConfigError naming file, key and
-// allowed range for every refusal (including the checks that span keys:
+// allowed range for every refusal (an entry the file's run does not use,
+// pilcfd/common/scenario_sections.hpp: a coupled case's air and wind are the
+// flight model's, so it refuses density_kgpm3, kinematic_viscosity_m2ps and
+// wind_over_deck_deg; and the checks that span keys:
 // geometry outside the domain, CFL estimate above the limit, grid too large
-// for memory; for a coupled case, a [sources] section, an exchange interval
+// for memory; for a coupled case, an exchange interval
 // that is not a whole number of CFD steps, a grid that cannot hold the
 // rotor).
 CaseConfig load_case(const std::filesystem::path& file);

@@ -1,6 +1,8 @@
 #include "scenario.hpp"
 
+#include <array>
 #include <cmath>
+#include <string_view>
 #include <fstream>
 #include <sstream>
 
@@ -53,10 +55,51 @@ void load_airwake(const Table& c, Scenario& s, const LoadOptions& opt) {
                                                                "` (it runs " + airwake_make_command(s) + ")"));
 }
 
+// The keys of [coupling] and the modes that use them: a key its mode does not
+// use is refused, as an unused key is.
+struct CouplingKey {
+  std::string_view name;
+  bool none, oneway, full;
+};
+constexpr std::array k_coupling_keys{
+    CouplingKey{"mode", true, true, true},
+    CouplingKey{"pace", true, true, true},                   // pilcfd run's default pace
+    CouplingKey{"ranks", false, true, true},                 // the solver's ranks (oneway: making the airwake)
+    CouplingKey{"exchange_every_steps", false, false, true},
+    CouplingKey{"disk_n_psi", false, false, true},
+    CouplingKey{"disk_n_r", false, false, true},
+    CouplingKey{"gaussian_eps_ft", false, false, true},
+    CouplingKey{"gaussian_planes", false, false, true},
+    CouplingKey{"staleness_limit_s", false, false, true},
+    CouplingKey{"cfd_timeout_s", false, false, true},
+    CouplingKey{"airwake_file", false, true, false},
+    CouplingKey{"airwake_case", false, true, false},
+    CouplingKey{"airwake_start_s", false, true, false},
+    CouplingKey{"airwake_offset_ft", false, true, false},
+};
+
+void refuse_keys_of_other_modes(const Table& c, CouplingMode mode, const std::string& mode_name) {
+  for (const CouplingKey& k : k_coupling_keys) {
+    const bool used = mode == CouplingMode::full ? k.full : mode == CouplingMode::oneway ? k.oneway : k.none;
+    if (used || !c.has(k.name)) continue;
+    std::string with;
+    if (k.oneway) with = "\"oneway\"";
+    if (k.full) with += std::string(with.empty() ? "" : " and ") + "\"full\"";
+    throw c.error(k.name, "only used with mode = " + with + "; not with mode = \"" + mode_name + "\"");
+  }
+}
+
+// The file's coupling.mode ("none" without [coupling]).
+std::string coupling_mode(const Table& root) {
+  const auto c = root.table_opt(section("coupling"));
+  return c ? c->choice_or("mode", "none", {"none", "oneway", "full"}) : "none";
+}
+
 void load_coupling(const Table& root, const Table& c, Scenario& s, const LoadOptions& opt) {
   CouplingSettings& k = s.coupling;
-  const std::string mode = c.choice_or("mode", "none", {"none", "oneway", "full"});
+  const std::string mode = coupling_mode(root);
   k.mode = mode == "full" ? CouplingMode::full : mode == "oneway" ? CouplingMode::oneway : CouplingMode::none;
+  refuse_keys_of_other_modes(c, k.mode, mode);
   k.exchange_every_steps = static_cast<int>(c.integer_or("exchange_every_steps", 2, 1, 10));
   k.disk_n_psi = static_cast<int>(c.integer_or("disk_n_psi", 24, 8, 360));
   k.disk_n_r = static_cast<int>(c.integer_or("disk_n_r", 20, 2, 200));
@@ -72,20 +115,14 @@ void load_coupling(const Table& root, const Table& c, Scenario& s, const LoadOpt
   } catch (const std::invalid_argument& e) {
     throw c.error("pace", e.what());
   }
-  if (k.mode == CouplingMode::oneway) {
-    load_airwake(c, s, opt);
-  } else {
-    for (const char* key : {"airwake_file", "airwake_case", "airwake_start_s", "airwake_offset_ft"}) {
-      if (c.has(key)) throw c.error(key, "only used with mode = \"oneway\"");
-    }
-  }
+  if (k.mode == CouplingMode::oneway) load_airwake(c, s, opt);
   if (k.mode == CouplingMode::full && !root.has(section("cfd"))) {
     throw c.error("mode", "\"full\" needs the [cfd] sections (grid, numerics, boundaries) in the same file");
   }
-  if (k.mode == CouplingMode::full && root.has(section("sources"))) {
-    throw root.error("sources", "a coupled run takes its sources from the flight model; [sources] is for "
-                                "standalone CFD runs only");
-  }
+  // One wind: the CFD's far field carries the flight model's steady wind
+  // (the CFD reader builds its inflow from the same keys, and refuses a
+  // wind_over_deck_deg of its own in a coupled case).
+  if (k.mode == CouplingMode::full) s.cfd_wind_ned_mps = s.steady_wind_ned_mps;
 }
 
 void load_flight(const Table& root, Scenario& s, const LoadOptions& opt) {
@@ -180,6 +217,12 @@ Scenario load_scenario(const std::filesystem::path& file, const LoadOptions& opt
   }
   // The CFD half (pilcfd-cfd-solver reads it strictly) is left to it.
   scenario_file::leave_to_other_reader(root, scenario_file::Owner::flight);
+  // What the file's run does not use ([cfd] without mode = "full", ...) is refused first.
+  {
+    const std::string mode = coupling_mode(root);
+    scenario_file::refuse_unused_by_run(root, mode == "full" ? scenario_file::Run::coupled : scenario_file::Run::flight,
+                                        mode);
+  }
   s.name = root.string(section("name"));
   s.description = root.string_or(section("description"), "");
 

@@ -96,7 +96,9 @@ struct Scenario {
   ControllerMode controller = ControllerMode::position_hold;
   CouplingSettings coupling;
   // Steady far-field wind of the CFD (NED, m/s): the CFD's velocities carry
-  // it, the flight model subtracts it (docs/coupling.md).
+  // it, the flight model subtracts it (docs/coupling.md). A coupled run has
+  // one wind: with mode = "full" it is steady_wind_ned_mps (the CFD's inflow
+  // is built from the same keys, docs/scenario-cfd.md); zero otherwise (no CFD).
   Eigen::Vector3d cfd_wind_ned_mps = Eigen::Vector3d::Zero();
   std::vector<Waypoint> trajectory;  // controller = trajectory
   std::vector<WindStep> wind_steps;

@@ -50,13 +50,27 @@ TEST(CaseConfig, ShippedBenchScenarioIsThePeerGrid) {
   EXPECT_LT(s.cells(), 40000);
 }
 
-TEST(CaseConfig, WindOverDeckAndFlightSideSectionsAccepted) {
-  const CaseConfig c = load_case(write_case("ok", kBase + "[aircraft]\nmass_lb = 16000\n[phases]\nfree_flight_s = 10\n"));
+TEST(CaseConfig, WindOverDeckOfAStandaloneCase) {
+  const CaseConfig c = load_case(write_case("ok", kBase));
   EXPECT_NEAR(c.bc.wind_mps[0], 25.0 * 1852.0 / 3600.0, 1e-9);
   EXPECT_NEAR(c.bc.wind_mps[1], 0.0, 1e-12);
   const auto base30 = std::string(kBase).replace(kBase.find("wind_over_deck_deg = 0.0"), 24, "wind_over_deck_deg = 30.0");
   const CaseConfig d = load_case(write_case("wod", base30));
   EXPECT_LT(d.bc.wind_mps[1], 0.0);  // wind from starboard blows toward port (-y, West)
+}
+
+// Issue 17: what a standalone CFD case does not use (the flight's sections
+// and [environment] keys, a [coupling] without mode = "full") is refused, as
+// an unused key is, naming the entry and the run.
+TEST(CaseConfig, FlightSideEntriesAreRefusedInAStandaloneCase) {
+  auto names = [](const std::string& m, std::initializer_list<const char*> words) {
+    for (const char* w : words) EXPECT_NE(m.find(w), std::string::npos) << w << " in: " << m;
+  };
+  names(refusal("phases", kBase + "[phases]\nfree_flight_s = 10\n"), {": phases:", "standalone CFD case"});
+  names(refusal("aircraft", kBase + "[aircraft]\nmass_lb = 16000\n"), {": aircraft:", "standalone CFD case"});
+  names(refusal("none", kBase + "[coupling]\nmode = \"none\"\n"), {": coupling:", "standalone CFD case"});
+  const auto hot = std::string(kBase).replace(kBase.find("wind_speed_kt"), 0, "density_altitude_ft = 8000\n");
+  names(refusal("hot", hot), {"environment.density_altitude_ft", "standalone CFD case", "density_kgpm3"});
 }
 
 TEST(CaseConfig, UnknownKeyRefused) {

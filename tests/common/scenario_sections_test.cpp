@@ -95,3 +95,33 @@ TEST(ScenarioSections, AnEntryNoPartReadsIsLeftUnknown) {
   const std::string m = refusal(root);
   EXPECT_NE(m.find("pacing"), std::string::npos) << m;
 }
+
+// Issue 17: an entry the file's run does not use is refused, naming it and the run.
+TEST(ScenarioSections, EachRunRefusesTheEntriesItDoesNotUse) {
+  auto refusal_of = [](const std::string& text, pilcfd::scenario_file::Run run, const char* mode) -> std::string {
+    try {
+      refuse_unused_by_run(Table::parse(text, "runs.toml"), run, mode);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return {};
+  };
+  auto names = [](const std::string& m, std::initializer_list<const char*> words) {
+    for (const char* w : words) EXPECT_NE(m.find(w), std::string::npos) << w << " in: " << m;
+  };
+  names(refusal_of(k_every_part, pilcfd::scenario_file::Run::flight, "none"), {"runs.toml: cfd:", "coupling.mode = \"none\""});
+  names(refusal_of(k_every_part, pilcfd::scenario_file::Run::flight, "oneway"), {"runs.toml: cfd:", "coupling.mode = \"oneway\""});
+  names(refusal_of(k_every_part, pilcfd::scenario_file::Run::coupled, "full"), {"runs.toml: sources:", "coupling.mode = \"full\""});
+  names(refusal_of(k_every_part, pilcfd::scenario_file::Run::cfd, "none"), {"runs.toml: aircraft:", "standalone CFD case"});
+  // [environment] keys: the CFD's own air in a coupled case, the flight's in a standalone one.
+  names(refusal_of("[environment]\ndensity_kgpm3 = 1.2\n", pilcfd::scenario_file::Run::coupled, "full"),
+        {"environment.density_kgpm3", "density_altitude_ft"});
+  names(refusal_of("[environment]\nwind_over_deck_deg = 5\n", pilcfd::scenario_file::Run::coupled, "full"),
+        {"environment.wind_over_deck_deg", "wind_from_deg"});
+  names(refusal_of("[environment]\ndensity_altitude_ft = 8000\n", pilcfd::scenario_file::Run::cfd, "none"),
+        {"environment.density_altitude_ft", "standalone CFD case", "density_kgpm3"});
+  // What each run uses passes.
+  EXPECT_EQ(refusal_of("name = \"x\"\n[aircraft]\n[environment]\nwind_from_deg = 5\n[phases]\n", pilcfd::scenario_file::Run::flight, "none"), "");
+  EXPECT_EQ(refusal_of("name = \"x\"\n[aircraft]\n[environment]\nwind_from_deg = 5\n[cfd]\n[coupling]\n", pilcfd::scenario_file::Run::coupled, "full"), "");
+  EXPECT_EQ(refusal_of("name = \"x\"\n[environment]\ndensity_kgpm3 = 1.2\n[cfd]\n[sources]\n", pilcfd::scenario_file::Run::cfd, "none"), "");
+}

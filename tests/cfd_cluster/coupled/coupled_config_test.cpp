@@ -56,10 +56,11 @@ TEST(CoupledCase, ReadsTheExchangeAndTheRotor) {
   EXPECT_EQ(d.coupling.steps_per_exchange, 2);
   // The start given as the hub's height above the ground in radii.
   const CaseConfig g = load_case(write_case("coupled_ige", with(with(base_case(), "height_ft = 100.0", "rotor_height_over_R = 3.5"),
-                                                                "density_kgpm3 = 1.225", "density_kgpm3 = 1.225\nground_altitude_ft = 10.0")));
+                                                                "[environment]\n", "[environment]\nground_altitude_ft = 10.0\n")));
   EXPECT_NEAR(g.coupling.hub_m[2], 0.3048 * (10.0 + 3.5 * 26.83), 1e-12);
-  // mode = "none": a standalone case, nothing checked.
-  EXPECT_FALSE(load_case(write_case("coupled_none", with(base_case(), "mode = \"full\"", "mode = \"none\""))).coupling.enabled);
+  // mode = "none": a standalone case, which uses neither [coupling] nor the flight's sections.
+  const auto none = refusal("coupled_none", with(base_case(), "mode = \"full\"", "mode = \"none\""));
+  EXPECT_NE(none.find("standalone CFD case"), std::string::npos) << none;
 }
 
 TEST(CoupledCase, OneWayScenarioRefused) {
@@ -71,7 +72,8 @@ TEST(CoupledCase, OneWayScenarioRefused) {
 
 TEST(CoupledCase, SourcesSectionRefused) {
   const auto m = refusal("coupled_sources", base_case() + "\n[sources]\nkind = \"none\"\n");
-  EXPECT_NE(m.find("sources: a coupled case"), std::string::npos) << m;
+  EXPECT_NE(m.find(": sources: not used by a scenario of coupling.mode = \"full\""), std::string::npos) << m;
+  EXPECT_NE(m.find("takes its sources from the flight model"), std::string::npos) << m;
 }
 
 TEST(CoupledCase, ExchangeNotAWholeNumberOfStepsRefused) {
@@ -97,7 +99,14 @@ TEST(CoupledCase, GridThatCannotHoldTheRotorRefused) {
   // Gaussian planes too far apart for the grid.
   const auto p = refusal("coupled_planes", with(base_case(), "gaussian_planes = 21", "gaussian_planes = 9"));
   EXPECT_NE(p.find("coupling.gaussian_planes"), std::string::npos) << p;
-  // Above sea level without the flight model's density.
-  const auto r = refusal("coupled_density", with(base_case(), "density_kgpm3 = 1.225", "altitude_ft = 4000.0"));
+}
+
+// One atmosphere: the CFD's air is the flight model's ISA air at the CG's
+// start altitude (docs/scenario-cfd.md); a density of its own is refused.
+TEST(CoupledCase, TheAirIsTheFlightModelsAtTheStart) {
+  const CaseConfig c = load_case(write_case("coupled_high_field", with(base_case(), "[environment]\n", "[environment]\naltitude_ft = 4000.0\n")));
+  EXPECT_NEAR(c.coupling.cg_altitude_m, 0.3048 * 4100.0, 1e-9);
+  EXPECT_NEAR(c.flow.density_kgpm3, 1.0846, 5e-4);  // ISA at 4,100 ft
+  const auto r = refusal("coupled_density", with(base_case(), "[environment]\n", "[environment]\ndensity_kgpm3 = 1.225\n"));
   EXPECT_NE(r.find("environment.density_kgpm3"), std::string::npos) << r;
 }

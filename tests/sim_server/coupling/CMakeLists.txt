@@ -2,7 +2,7 @@
 # exchange over DDS with a stand-in CFD (functional).
 pilcfd_add_gtest(NAME test_coupling_unit
   SOURCES disk_test.cpp inflow_test.cpp exchange_test.cpp airwake_test.cpp
-  LIBS pilcfd::coupling pilcfd::executive pilcfd::fdm pilcfd::common HDF5::HDF5
+  LIBS pilcfd::coupling pilcfd::executive pilcfd::fdm pilcfd::cfd_config pilcfd::common HDF5::HDF5
   LABELS unit TIMEOUT 120)
 target_include_directories(test_coupling_unit PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim_server/fdm)
 target_compile_definitions(test_coupling_unit PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

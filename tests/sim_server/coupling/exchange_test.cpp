@@ -4,9 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
+#include "config/case_config.hpp"
 #include "coupling/rotor_coupling.hpp"
+#include "fdm/core/frames.hpp"
 #include "fdm/trim/trim.hpp"
 #include "pilcfd/common/units.hpp"
 #include "test_support.hpp"
@@ -138,4 +143,63 @@ TEST(RotorCoupling, FallsBackPastTheStalenessLimitAndReturnsWhenTheCfdCatchesUp)
   EXPECT_EQ(f.c.figures().fallbacks, 2u);  // staleness; then the refused reply and the silence in one switch
   EXPECT_NEAR(f.c.figures().max_staleness_s, 0.08, 1e-12);
   EXPECT_GE(f.c.figures().events.size(), 5u);
+}
+
+namespace {
+
+// The shipped coupled smoke hover in a 20 kt wind from the east, written to
+// a temporary folder (its aircraft by absolute path).
+std::filesystem::path coupled_hover_in_wind() {
+  std::ifstream in(std::filesystem::path(PILCFD_SCENARIOS) / "hover_ige_1R_smoke.toml");
+  std::ostringstream os;
+  os << in.rdbuf();
+  std::string text = os.str();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("hover_ige_1R_smoke.toml has no " + from);
+    text.replace(at, from.size(), to);
+  };
+  replace("data_dir = \"../data/uh60a\"", "data_dir = \"" PILCFD_SOURCE_DIR "/data/uh60a\"");
+  replace("ground_altitude_ft = 0\n", "ground_altitude_ft = 0\nwind_speed_kt = 20\nwind_from_deg = 90\n");
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_exchange_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "hover_in_wind.toml") << text;
+  return dir / "hover_in_wind.toml";
+}
+
+}  // namespace
+
+// Issue 17: a coupled run in wind counts the wind once. The CFD's velocities
+// carry its far-field wind (its inflow faces' velocity, from the scenario's
+// [environment]); the coupling subtracts the wind the scenario hands it, and
+// the flight model adds its own steady wind: both from the same keys, the
+// blades see the wind plus the CFD's induced velocity, not twice the wind.
+TEST(RotorCoupling, ACoupledRunInWindCountsTheWindOnce) {
+  const auto file = coupled_hover_in_wind();
+  const scenario::Scenario sc = scenario::load_scenario(file);
+  const cfd::CaseConfig cfd_case = cfd::load_case(file);
+  Fixture f;
+  RotorCoupling c{sc.coupling, sc.cfd_wind_ned_mps, f.model.config(), f.model.main_rotor(), 0.01};
+  const fdm::Diagnostics d = f.diag();
+  c.sent(1, c.request(f.trim.state, d, 0.0));
+  // The CFD's reply: its free stream plus 12 m/s of downwash (CFD z is up).
+  const Vec3 free_stream_cfd(cfd_case.bc.wind_mps[0], cfd_case.bc.wind_mps[1], cfd_case.bc.wind_mps[2]);
+  ASSERT_GT(free_stream_cfd.norm(), 10.0);
+  const std::vector<Vec3> reply(c.inflow().expected_count(), free_stream_cfd + Vec3(0.0, 0.0, -12.0));
+  ASSERT_TRUE(c.receive(1, 0.02, RotorCoupling::ReplyStatus::ok, reply, nullptr));
+  // What the blades get on top of the flight model's own wind: the induced velocity only.
+  const Mat3 c_ned_body = fdm::frames::body_to_ned(fdm::attitude_quaternion(f.trim.state));
+  fdm::ExternalFlow out;
+  c.inflow().evaluate(0.3, c_ned_body, out);
+  ASSERT_FALSE(out.segments.empty());
+  for (const Vec3& v_body : out.segments) {
+    const Vec3 v_ned = c_ned_body * v_body;
+    EXPECT_NEAR(v_ned.x(), 0.0, 1e-9);
+    EXPECT_NEAR(v_ned.y(), 0.0, 1e-9);
+    EXPECT_NEAR(v_ned.z(), 12.0, 1e-9);
+  }
+  // The air at the disk: the flight model's wind plus the induced velocity
+  // is the CFD's free stream plus its induced velocity.
+  const Vec3 air_ned = sc.steady_wind_ned_mps + c_ned_body * out.main_rotor_hub;
+  EXPECT_LT((fdm::frames::ned_to_cfd() * air_ned - reply.front()).norm(), 1e-9);
 }

@@ -91,11 +91,12 @@ TEST(ScenarioLoader, CouplingKeysAreCheckedAndFullNeedsTheCfdSections) {
   EXPECT_NE(msg.find("sources"), std::string::npos) << msg;
   EXPECT_NE(msg.find("standalone"), std::string::npos) << msg;
   // Ranges and forms.
-  msg = error_of(std::string(k_base) + "[coupling]\nmode = \"none\"\ngaussian_planes = 20\n");
+  const std::string full = std::string(k_base) + "[cfd.grid]\ncore_spacing_ft = 2\n[coupling]\nmode = \"full\"\n";
+  msg = error_of(full + "gaussian_planes = 20\n");
   EXPECT_NE(msg.find("coupling.gaussian_planes"), std::string::npos) << msg;
   msg = error_of(std::string(k_base) + "[coupling]\nmode = \"none\"\npace = \"fast\"\n");
   EXPECT_NE(msg.find("scaled:F"), std::string::npos) << msg;
-  msg = error_of(std::string(k_base) + "[coupling]\nmode = \"none\"\nstaleness_limit_s = 0\n");
+  msg = error_of(full + "staleness_limit_s = 0\n");
   EXPECT_NE(msg.find("coupling.staleness_limit_s"), std::string::npos) << msg;
   // A full set is taken, in SI.
   Scenario s = load_scenario(write_case(
@@ -108,8 +109,34 @@ TEST(ScenarioLoader, CouplingKeysAreCheckedAndFullNeedsTheCfdSections) {
   EXPECT_EQ(s.coupling.pace, "scaled:0.5");
 }
 
-TEST(ScenarioLoader, CfdSectionsAreLeftToTheSolver) {
-  EXPECT_NO_THROW(load_scenario(write_case("cfd.toml", std::string(k_base) + "[cfd.grid]\ncore_spacing_ft = 4\n")));
+TEST(ScenarioLoader, CfdSectionsAreLeftToTheSolverOfACoupledScenario) {
+  EXPECT_NO_THROW(load_scenario(write_case(
+      "cfd.toml", std::string(k_base) + "[coupling]\nmode = \"full\"\n[cfd.grid]\ncore_spacing_ft = 4\n")));
+}
+
+// Issue 17: what a mode does not use is refused, as an unused key is, with
+// one message naming the entry and the mode.
+TEST(ScenarioLoader, SectionsAndCouplingKeysAModeDoesNotUseAreRefused) {
+  auto names = [](const std::string& msg, std::initializer_list<const char*> words) {
+    for (const char* w : words) EXPECT_NE(msg.find(w), std::string::npos) << w << " in: " << msg;
+  };
+  // The CFD's sections in a scenario that flies the flight model alone.
+  names(error_of(std::string(k_base) + "[cfd.grid]\ncore_spacing_ft = 4\n"), {": cfd:", "mode = \"none\""});
+  names(error_of(std::string(k_base) + "[coupling]\nmode = \"none\"\n[[geometry.box]]\ncentre_ft = [0, 0, 0]\n"),
+        {": geometry:", "mode = \"none\"", "mode = \"full\""});
+  names(error_of(std::string(k_base) + "[sources]\nkind = \"disk\"\n"), {": sources:", "mode = \"none\""});
+  // The CFD's own air and wind direction: a standalone case's, not a flight's.
+  std::string t = k_base;
+  t.replace(t.find("altitude_ft = 0"), 15, "altitude_ft = 0\ndensity_kgpm3 = 1.225");
+  names(error_of(t), {"environment.density_kgpm3", "mode = \"none\"", "standalone CFD case"});
+  // [coupling] keys of another mode.
+  names(error_of(std::string(k_base) + "[coupling]\nmode = \"none\"\nexchange_every_steps = 2\n"),
+        {"coupling.exchange_every_steps", "mode = \"none\"", "only used with mode = \"full\""});
+  names(error_of(std::string(k_base) + "[coupling]\nranks = 2\n"), {"coupling.ranks", "mode = \"none\""});
+  names(error_of(std::string(k_base) + "[coupling]\nmode = \"none\"\nairwake_file = \"a.h5\"\n"),
+        {"coupling.airwake_file", "only used with mode = \"oneway\""});
+  // What every mode uses stays.
+  EXPECT_NO_THROW(load_scenario(write_case("pace.toml", std::string(k_base) + "[coupling]\nmode = \"none\"\npace = \"realtime\"\n")));
 }
 
 TEST(ScenarioLoader, TrajectoryTimesMustIncreaseAndStartAtZero) {

@@ -12,6 +12,14 @@
 // A reader names a section or an [environment] key through section() /
 // environment_key(), which are consteval: a name missing from the tables
 // does not compile, so the tables hold every entry either reader reads.
+//
+// Each entry also says which runs use it (the `runs` column): a file is a
+// flight-only scenario (coupling.mode "none" or "oneway"), a coupled one
+// ("full") or a standalone CFD case (read by the CFD side with no mode
+// "full"). Both readers refuse, through refuse_unused_by_run, an entry the
+// run their file describes does not use ([cfd] in a mode = "none" scenario,
+// [phases] in a standalone CFD case, density_kgpm3 in a coupled case, whose
+// CFD takes the flight model's air), as unused keys are refused.
 
 #include <array>
 #include <string_view>
@@ -29,45 +37,57 @@ enum class Owner {
   both,    // an [environment] key both sides read
 };
 
+// The runs a scenario file can describe (bits of Entry::runs).
+enum class Run : unsigned {
+  flight = 1,   // the flight model alone: coupling.mode = "none" (or no [coupling]) or "oneway"
+  coupled = 2,  // the flight model and the CFD in the loop: coupling.mode = "full"
+  cfd = 4,      // a standalone CFD case (pilcfd-cfd-solver --case, no coupling.mode = "full")
+};
+inline constexpr unsigned k_flight = static_cast<unsigned>(Run::flight);
+inline constexpr unsigned k_coupled = static_cast<unsigned>(Run::coupled);
+inline constexpr unsigned k_cfd = static_cast<unsigned>(Run::cfd);
+inline constexpr unsigned k_every_run = k_flight | k_coupled | k_cfd;
+
 struct Entry {
   std::string_view name;
   Owner owner;
   std::string_view what;
+  unsigned runs;  // the runs that use it (Run bits)
 };
 
 // The top level of a scenario file.
 inline constexpr std::array k_sections{
-    Entry{"name", Owner::flight, "the scenario's name: run folder, summary.json"},
-    Entry{"description", Owner::flight, "one line for people, echoed into summary.json"},
-    Entry{"aircraft", Owner::flight, "aircraft data folder and loading (the CFD reads the rotor of a coupled case)"},
-    Entry{"environment", Owner::shared, "air, ground, wind, geodetic origin (keys split below)"},
-    Entry{"initial", Owner::flight, "the trimmed start (the CFD places a coupled case's rotor with it)"},
-    Entry{"phases", Owner::flight, "freeze and free-flight durations"},
-    Entry{"controller", Owner::flight, "position hold, trajectory or piloted"},
-    Entry{"trajectory", Owner::flight, "the reference path of controller.mode = \"trajectory\""},
-    Entry{"disturbances", Owner::flight, "gust fronts (wind steps)"},
+    Entry{"name", Owner::flight, "the scenario's name: run folder, summary.json", k_every_run},
+    Entry{"description", Owner::flight, "one line for people, echoed into summary.json", k_every_run},
+    Entry{"aircraft", Owner::flight, "aircraft data folder and loading (the CFD reads the rotor of a coupled case)", k_flight | k_coupled},
+    Entry{"environment", Owner::shared, "air, ground, wind, geodetic origin (keys split below)", k_every_run},
+    Entry{"initial", Owner::flight, "the trimmed start (the CFD places a coupled case's rotor with it)", k_flight | k_coupled},
+    Entry{"phases", Owner::flight, "freeze and free-flight durations", k_flight | k_coupled},
+    Entry{"controller", Owner::flight, "position hold, trajectory or piloted", k_flight | k_coupled},
+    Entry{"trajectory", Owner::flight, "the reference path of controller.mode = \"trajectory\"", k_flight | k_coupled},
+    Entry{"disturbances", Owner::flight, "gust fronts (wind steps)", k_flight | k_coupled},
     Entry{"coupling", Owner::flight,
-          "how the flight model and the CFD exchange (the CFD reads mode, the exchange and the disk's shape)"},
-    Entry{"checks", Owner::flight, "the scenario's own pass/fail in summary.json"},
-    Entry{"trim_sweep", Owner::flight, "level-flight trims at several speeds instead of a flight"},
-    Entry{"output", Owner::flight, "the flight's time history (rate_hz)"},
-    Entry{"cfd", Owner::cfd, "grid, numerics, boundaries and output of the CFD"},
-    Entry{"geometry", Owner::cfd, "solid bodies in the CFD domain (ground, box, ship, step)"},
-    Entry{"sources", Owner::cfd, "a standalone CFD run's prescribed momentum sources"},
+          "how the flight model and the CFD exchange (the CFD reads mode, the exchange and the disk's shape)", k_flight | k_coupled},
+    Entry{"checks", Owner::flight, "the scenario's own pass/fail in summary.json", k_flight | k_coupled},
+    Entry{"trim_sweep", Owner::flight, "level-flight trims at several speeds instead of a flight", k_flight},
+    Entry{"output", Owner::flight, "the flight's time history (rate_hz)", k_flight | k_coupled},
+    Entry{"cfd", Owner::cfd, "grid, numerics, boundaries and output of the CFD (a coupled scenario or a standalone CFD case)", k_coupled | k_cfd},
+    Entry{"geometry", Owner::cfd, "solid bodies in the CFD domain (ground, box, ship, step; a coupled scenario or a standalone CFD case)", k_coupled | k_cfd},
+    Entry{"sources", Owner::cfd, "a standalone CFD case's prescribed momentum sources (a coupled run takes its sources from the flight model)", k_cfd},
 };
 
 // The keys of [environment].
 inline constexpr std::array k_environment_keys{
-    Entry{"altitude_ft", Owner::flight, "MSL altitude of the origin (the CFD reads it for a coupled case's ground)"},
-    Entry{"ground_altitude_ft", Owner::flight, "flat ground, MSL (the CFD reads it to place a coupled rotor)"},
-    Entry{"latitude_deg", Owner::flight, "geodetic origin, for image generators"},
-    Entry{"longitude_deg", Owner::flight, "geodetic origin, for image generators"},
-    Entry{"density_altitude_ft", Owner::flight, "air density of this ISA altitude"},
-    Entry{"wind_from_deg", Owner::flight, "direction the flight's steady wind blows from, deg true"},
-    Entry{"wind_speed_kt", Owner::both, "steady wind speed"},
-    Entry{"density_kgpm3", Owner::cfd, "the CFD's air density"},
-    Entry{"kinematic_viscosity_m2ps", Owner::cfd, "the CFD's kinematic viscosity"},
-    Entry{"wind_over_deck_deg", Owner::cfd, "direction of the CFD's far-field wind from the bow (CFD x)"},
+    Entry{"altitude_ft", Owner::flight, "MSL altitude of the origin (the CFD of a coupled case reads it for its ground and its air)", k_flight | k_coupled},
+    Entry{"ground_altitude_ft", Owner::flight, "flat ground, MSL (the CFD reads it to place a coupled rotor)", k_flight | k_coupled},
+    Entry{"latitude_deg", Owner::flight, "geodetic origin, for image generators", k_flight | k_coupled},
+    Entry{"longitude_deg", Owner::flight, "geodetic origin, for image generators", k_flight | k_coupled},
+    Entry{"density_altitude_ft", Owner::flight, "air density of this ISA altitude (the flight model's, and the CFD's in a coupled case; a standalone CFD case gives density_kgpm3)", k_flight | k_coupled},
+    Entry{"wind_from_deg", Owner::flight, "direction the steady wind blows from, deg true (the flight model's, and the CFD far field's in a coupled case)", k_flight | k_coupled},
+    Entry{"wind_speed_kt", Owner::both, "steady wind speed", k_every_run},
+    Entry{"density_kgpm3", Owner::cfd, "a standalone CFD case's air density (a coupled case's CFD takes the flight model's air: ISA at altitude_ft or density_altitude_ft)", k_cfd},
+    Entry{"kinematic_viscosity_m2ps", Owner::cfd, "a standalone CFD case's kinematic viscosity (a coupled case's CFD takes the flight model's air: ISA at altitude_ft or density_altitude_ft)", k_cfd},
+    Entry{"wind_over_deck_deg", Owner::cfd, "direction a standalone CFD case's far-field wind comes from, from the bow (CFD x) (a coupled case's CFD takes the flight model's wind: wind_speed_kt from wind_from_deg)", k_cfd},
 };
 
 namespace detail {
@@ -98,5 +118,11 @@ consteval std::string_view environment_key(std::string_view name) { return detai
 // the other side's sections and, in [environment], its keys. Call it on the
 // root before reading, so that finish() refuses only what neither side reads.
 void leave_to_other_reader(const config::Table& root, Owner reader);
+
+// Refuses (config::ConfigError) the first section, or key of [environment],
+// of the file that `run` does not use (its row's `runs`), naming it, the run
+// and what the entry is for. `mode` is the file's coupling.mode ("none" when
+// it has none), named in the message. Call it before reading.
+void refuse_unused_by_run(const config::Table& root, Run run, std::string_view mode);
 
 }  // namespace pilcfd::scenario_file

@@ -1,0 +1,155 @@
+// Issue 17, inputs checked against each other: the two readers of one
+// coupled scenario (the flight side, sim_server/scenario, and the CFD side,
+// cfd_cluster/config) take one atmosphere and one wind from it, and every
+// shipped scenario loads with the readers of its run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "config/case_config.hpp"
+#include "pilcfd/common/config.hpp"
+#include "pilcfd/common/isa.hpp"
+#include "pilcfd/common/units.hpp"
+#include "scenario.hpp"
+
+namespace fs = std::filesystem;
+using pilcfd::config::ConfigError;
+using pilcfd::config::Table;
+namespace units = pilcfd::units;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+void replace(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+// The shipped coupled smoke hover with `environment` added to its
+// [environment], written to a temporary folder (its aircraft by absolute path).
+fs::path coupled_hover(const std::string& name, const std::string& environment) {
+  std::string text = read_text(fs::path(PILCFD_SOURCE_DIR) / "scenarios/hover_ige_1R_smoke.toml");
+  replace(text, "data_dir = \"../data/uh60a\"", "data_dir = \"" PILCFD_SOURCE_DIR "/data/uh60a\"");
+  replace(text, "ground_altitude_ft = 0\n", "ground_altitude_ft = 0\n" + environment);
+  const fs::path dir = fs::path(::testing::TempDir()) / "pilcfd_coupled_inputs_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+template <class Load>
+std::string refusal(Load load) {
+  try {
+    load();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+void expect_names(const std::string& msg, std::initializer_list<const char*> words) {
+  for (const char* w : words) EXPECT_NE(msg.find(w), std::string::npos) << w << " in: " << msg;
+}
+
+}  // namespace
+
+// Defect: a hot day (density_altitude_ft = 8000) flew the flight model in
+// thin air and the CFD at its own 1.225 kg/m^3.
+TEST(CoupledInputs, AHotDayFliesTheCfdInTheFlightModelsAir) {
+  const fs::path hot = coupled_hover("hot.toml", "density_altitude_ft = 8000\n");
+  const pilcfd::scenario::Scenario s = pilcfd::scenario::load_scenario(hot);
+  const pilcfd::cfd::CaseConfig c = pilcfd::cfd::load_case(hot);
+  ASSERT_TRUE(s.density_altitude_m.has_value());
+  // The flight model's density (fdm::Atmosphere reads the same ISA) and the CFD's.
+  const double flight_rho = pilcfd::isa::density_kgpm3(0.0, s.density_altitude_m);
+  EXPECT_NEAR(flight_rho, 0.9629, 5e-4);  // ICAO standard atmosphere at 8,000 ft
+  EXPECT_DOUBLE_EQ(c.flow.density_kgpm3, flight_rho);
+  const pilcfd::isa::Air air = pilcfd::isa::air(c.coupling.cg_altitude_m, s.density_altitude_m);
+  EXPECT_DOUBLE_EQ(c.flow.nu_m2ps, air.kinematic_viscosity_m2ps);
+  EXPECT_GT(c.flow.nu_m2ps, 1.8e-5);  // mu of the hot air over its lower density
+
+  // At sea level without a density altitude: ISA at the CG's start altitude
+  // (the hub 1.22 R above the ground, the CG 0.21 R below it: about 28 ft).
+  const pilcfd::cfd::CaseConfig sea = pilcfd::cfd::load_case(coupled_hover("sea.toml", ""));
+  EXPECT_NEAR(units::m_to_ft(sea.coupling.cg_altitude_m), 28.0, 1.0);
+  EXPECT_DOUBLE_EQ(sea.flow.density_kgpm3, pilcfd::isa::density_kgpm3(sea.coupling.cg_altitude_m, std::nullopt));
+  EXPECT_NEAR(sea.flow.density_kgpm3, 1.225, 2e-3);
+  EXPECT_NEAR(sea.flow.nu_m2ps, 1.46e-5, 0.01e-5);
+}
+
+// The CFD's own air in a coupled case would be a second atmosphere: both
+// readers refuse it, naming the key, the mode and where the air comes from.
+TEST(CoupledInputs, TheCfdsOwnAirIsRefusedInACoupledCase) {
+  for (const char* key : {"density_kgpm3 = 1.225\n", "kinematic_viscosity_m2ps = 1.5e-5\n"}) {
+    const fs::path f = coupled_hover("own_air.toml", key);
+    const std::string key_name = std::string(key).substr(0, std::string(key).find(' '));
+    const std::string cfd = refusal([&] { pilcfd::cfd::load_case(f); });
+    expect_names(cfd, {("environment." + key_name).c_str(), "mode = \"full\"", "density_altitude_ft"});
+    const std::string flight = refusal([&] { pilcfd::scenario::load_scenario(f); });
+    expect_names(flight, {("environment." + key_name).c_str(), "mode = \"full\""});
+  }
+}
+
+// Defect: Scenario::cfd_wind_ned_mps was never set (the coupling subtracted
+// zero from CFD velocities that carry the far-field wind: the wind counted
+// twice), and the CFD's wind direction came from its own key.
+TEST(CoupledInputs, TheFlightModelAndTheCfdFarFieldHaveOneWind) {
+  const fs::path f = coupled_hover("wind.toml", "wind_speed_kt = 20\nwind_from_deg = 90\n");
+  const pilcfd::scenario::Scenario s = pilcfd::scenario::load_scenario(f);
+  const pilcfd::cfd::CaseConfig c = pilcfd::cfd::load_case(f);
+  // From the east: the air moves west at 20 kt.
+  EXPECT_NEAR(s.steady_wind_ned_mps[1], -units::kt_to_mps(20.0), 1e-9);
+  EXPECT_EQ(s.cfd_wind_ned_mps, s.steady_wind_ned_mps);
+  // The CFD's inflow velocity (CFD frame: x = -North, y = East, z = up) is the same air.
+  EXPECT_NEAR(c.bc.wind_mps[0], -s.steady_wind_ned_mps[0], 1e-9);
+  EXPECT_NEAR(c.bc.wind_mps[1], s.steady_wind_ned_mps[1], 1e-9);
+  EXPECT_NEAR(c.bc.wind_mps[2], -s.steady_wind_ned_mps[2], 1e-9);
+  // A second direction for the CFD is refused, naming the one a coupled case uses.
+  const fs::path two = coupled_hover("two_winds.toml", "wind_speed_kt = 20\nwind_from_deg = 90\nwind_over_deck_deg = 0\n");
+  expect_names(refusal([&] { pilcfd::cfd::load_case(two); }),
+               {"environment.wind_over_deck_deg", "mode = \"full\"", "wind_from_deg"});
+  // Without a CFD there is no far-field wind to subtract.
+  const pilcfd::scenario::Scenario alone =
+      pilcfd::scenario::load_scenario(fs::path(PILCFD_SOURCE_DIR) / "scenarios/ship_hover_airwake_none.toml");
+  EXPECT_GT(alone.steady_wind_ned_mps.norm(), 10.0);
+  EXPECT_EQ(alone.cfd_wind_ned_mps.norm(), 0.0);
+}
+
+// Every shipped scenario loads with the reader(s) of its run: the flight
+// side for a flight scenario, the CFD side for a coupled scenario or a
+// standalone CFD case (a coupled one with both).
+TEST(CoupledInputs, EveryShippedScenarioLoadsWithTheReadersOfItsRun) {
+  int flight = 0, cfd = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(PILCFD_SOURCE_DIR) / "scenarios")) {
+    if (e.path().extension() != ".toml") continue;
+    const Table root = Table::load(e.path());
+    if (root.has("power_sweep")) continue;  // the launcher's sweep file (sim_server/launcher/sweep.hpp)
+    if (root.has("phases") || root.has("trim_sweep")) {
+      pilcfd::scenario::LoadOptions lenient;
+      lenient.airwake_may_be_missing = true;  // made by pilcfd run
+      EXPECT_NO_THROW(pilcfd::scenario::load_scenario(e.path(), lenient)) << e.path();
+      ++flight;
+    }
+    if (root.has("cfd")) {
+      try {
+        pilcfd::cfd::load_case(e.path());
+      } catch (const ConfigError& x) {
+        // The one check that depends on this machine: the grid against its memory.
+        if (std::string(x.what()).find("memory_limit_gb") == std::string::npos) ADD_FAILURE() << x.what();
+      }
+      ++cfd;
+    }
+  }
+  EXPECT_GT(flight, 15);
+  EXPECT_GT(cfd, 15);
+}
