@@ -2,9 +2,9 @@
 
 #include <array>
 #include <cmath>
-#include <string_view>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "fdm/atmosphere/atmosphere.hpp"
 #include "pace.hpp"
