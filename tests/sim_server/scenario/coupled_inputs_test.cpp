@@ -79,9 +79,9 @@ TEST(CoupledInputs, AHotDayFliesTheCfdInTheFlightModelsAir) {
   EXPECT_GT(c.flow.nu_m2ps, 1.8e-5);  // mu of the hot air over its lower density
 
   // At sea level without a density altitude: ISA at the CG's start altitude
-  // (the hub 1.22 R above the ground, the CG 0.21 R below it: about 28 ft).
+  // (the hub 1.22 R above the ground, the CG 0.21 R below it: about 27 ft).
   const pilcfd::cfd::CaseConfig sea = pilcfd::cfd::load_case(coupled_hover("sea.toml", ""));
-  EXPECT_NEAR(units::m_to_ft(sea.coupling.cg_altitude_m), 28.0, 1.0);
+  EXPECT_NEAR(units::m_to_ft(sea.coupling.cg_altitude_m), 27.2, 0.5);
   EXPECT_DOUBLE_EQ(sea.flow.density_kgpm3, pilcfd::isa::density_kgpm3(sea.coupling.cg_altitude_m, std::nullopt));
   EXPECT_NEAR(sea.flow.density_kgpm3, 1.225, 2e-3);
   EXPECT_NEAR(sea.flow.nu_m2ps, 1.46e-5, 0.01e-5);
