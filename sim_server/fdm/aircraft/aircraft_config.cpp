@@ -14,6 +14,102 @@ using config::ConfigError;
 using config::Table;
 namespace u = units;
 
+// The interval [lo, hi] as messages write it.
+std::string interval(double lo, double hi) {
+  std::ostringstream os;
+  os.precision(8);
+  os << '[' << lo << ", " << hi << ']';
+  return os.str();
+}
+
+// The folder's description of its tables (<dir>/tables.toml, docs/fdm.md
+// "Table coverage"): per table file, the range each axis must span and the
+// bounds of every axis point and entry. A table that falls short or holds an
+// entry out of bounds throws TableError naming the file, the axis or the
+// row and column, what it has and what the description asks for.
+class Coverage {
+ public:
+  explicit Coverage(const std::filesystem::path& dir) : m_desc(Table::load(dir / "tables.toml")) {}
+
+  void check(const CsvData& csv, const Table1D& table, const std::string& x, const std::string& y) const {
+    const Table e = entry(csv);
+    check_axis(e, x, table.axis(), csv);
+    const Table b = e.table(y);
+    const auto [lo, hi] = bounds(b);
+    const auto& v = table.values();
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (!(v[k] >= lo && v[k] <= hi)) {
+        std::ostringstream os;
+        os.precision(8);
+        os << csv.file.string() << ": row " << k + 2 << ", column \"" << y << "\": " << v[k] << " is outside "
+           << interval(lo, hi) << " (" << m_desc.origin() << ": " << b.key_path("within") << ")";
+        throw TableError(os.str());
+      }
+    }
+  }
+
+  // A grid: row axis, column axis and the name of its cells.
+  void check(const CsvData& csv, const Table2D& table, const std::string& rows, const std::string& columns,
+             const std::string& cells) const {
+    const Table e = entry(csv);
+    check_axis(e, rows, table.x_axis(), csv);
+    check_axis(e, columns, table.y_axis(), csv);
+    const Table b = e.table(cells);
+    const auto [lo, hi] = bounds(b);
+    const auto& v = table.values();
+    const std::size_t ny = table.y_axis().size();
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (!(v[k] >= lo && v[k] <= hi)) {
+        std::ostringstream os;
+        os.precision(8);
+        os << csv.file.string() << ": row " << k / ny + 2 << ", column \"" << csv.header[k % ny + 1] << "\" ("
+           << cells << "): " << v[k] << " is outside " << interval(lo, hi) << " (" << m_desc.origin() << ": "
+           << b.key_path("within") << ")";
+        throw TableError(os.str());
+      }
+    }
+  }
+
+  // Every entry of the description was used (an entry for a table that
+  // aircraft.toml does not name is refused as an unknown key).
+  void finish() const { m_desc.finish(); }
+
+ private:
+  Table entry(const CsvData& csv) const { return m_desc.table(csv.file.filename().string()); }
+
+  static std::pair<double, double> bounds(const Table& t, const char* key = "within") {
+    const auto b = t.numbers(key, -1e12, 1e12, 2, 2);
+    if (!(b[0] <= b[1])) {
+      throw t.error(key, "the first number must not exceed the second");
+    }
+    return {b[0], b[1]};
+  }
+
+  void check_axis(const Table& e, const std::string& name, const Axis& a, const CsvData& csv) const {
+    const Table t = e.table(name);
+    const auto [lo, hi] = bounds(t, "must_span");
+    const auto [min, max] = bounds(t);
+    const double first = a[0];
+    const double last = a[a.size() - 1];
+    std::ostringstream os;
+    os.precision(8);
+    if (first > lo || last < hi) {
+      os << csv.file.string() << ": axis " << name << " spans " << interval(first, last) << " but must span "
+         << interval(lo, hi) << " (" << m_desc.origin() << ": " << t.key_path("must_span") << ")";
+      throw TableError(os.str());
+    }
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (!(a[k] >= min && a[k] <= max)) {
+        os << csv.file.string() << ": axis " << name << ", point " << k + 1 << ": " << a[k] << " is outside "
+           << interval(min, max) << " (" << m_desc.origin() << ": " << t.key_path("within") << ")";
+        throw TableError(os.str());
+      }
+    }
+  }
+
+  Table m_desc;
+};
+
 // A CSV named by `key`; TableError is turned into a ConfigError that names
 // the TOML key as well as the table's own file and row.
 CsvData csv_at(const Table& t, const std::string& key) {
@@ -35,9 +131,22 @@ auto table_at(const Table& t, const std::string& key, F&& build) {
   }
 }
 
-Table1D column_table(const Table& t, const std::string& key, const std::string& x,
-                     const std::string& y) {
-  return table_at(t, key, [&](const CsvData& csv) { return table_from_columns(csv, x, y); });
+Table1D column_table(const Table& t, const std::string& key, const std::string& x, const std::string& y,
+                     const Coverage& coverage) {
+  return table_at(t, key, [&](const CsvData& csv) {
+    Table1D table = table_from_columns(csv, x, y);
+    coverage.check(csv, table, x, y);
+    return table;
+  });
+}
+
+// A C81 grid (row axis Mach, column axis alpha in deg, its cells `cells`).
+Table2D c81_table(const Table& t, const std::string& key, const std::string& cells, const Coverage& coverage) {
+  return table_at(t, key, [&](const CsvData& csv) {
+    Table2D table = table_from_grid(csv);
+    coverage.check(csv, table, "mach", "alpha_deg", cells);
+    return table;
+  });
 }
 
 // Body-axes position (m) of a point at FS / BL / WL (in) relative to the CG.
@@ -53,12 +162,17 @@ Eigen::Vector3d read_station(const Table& t, const std::string& prefix, double c
   return station(fs, bl, wl, cg_fs, cg_wl);
 }
 
-RotorWashTables wash_tables(const Table& t, const std::vector<double>& a1s_axis) {
+RotorWashTables wash_tables(const Table& t, const std::vector<double>& a1s_axis, const Coverage& coverage) {
+  const auto grid = [&](const std::string& key) {
+    return table_at(t, key, [&](const CsvData& csv) {
+      Table2D table = table_from_grid(csv, a1s_axis);
+      coverage.check(csv, table, "wake_skew_deg", "a1s_deg", "k");
+      return table;
+    });
+  };
   RotorWashTables w;
-  w.normal = table_at(t, "interference_normal_table",
-                      [&](const CsvData& csv) { return table_from_grid(csv, a1s_axis); });
-  w.inplane = table_at(t, "interference_inplane_table",
-                       [&](const CsvData& csv) { return table_from_grid(csv, a1s_axis); });
+  w.normal = grid("interference_normal_table");
+  w.inplane = grid("interference_inplane_table");
   return w;
 }
 
@@ -113,6 +227,7 @@ Loading read_loading(const Table& t, double min_lb, double max_lb) {
 
 AircraftConfig load_aircraft(const std::filesystem::path& dir, const std::string& loading) {
   const Table root = Table::load(dir / "aircraft.toml");
+  const Coverage coverage(dir);
   AircraftConfig cfg;
   cfg.name = root.string("name");
 
@@ -173,7 +288,7 @@ AircraftConfig load_aircraft(const std::filesystem::path& dir, const std::string
     p.hub_body_m = read_station(t, "hub_", cg_fs, cg_wl);
     p.swashplate_phase_rad = u::deg_to_rad(t.number("swashplate_phase_deg", -45.0, 45.0));
     p.segments = static_cast<int>(t.integer("segments", 5, k_max_segments));
-    p.twist_deg = column_table(t, "twist_table", "r_over_R", "twist_deg");
+    p.twist_deg = column_table(t, "twist_table", "r_over_R", "twist_deg", coverage);
     {
       const Table e = t.table("elastic_twist");
       p.elastic_twist_deg_per_lbf_at_0kt = e.number("tip_deg_per_lb_at_0kt", -0.01, 0.01);
@@ -182,12 +297,11 @@ AircraftConfig load_aircraft(const std::filesystem::path& dir, const std::string
       p.elastic_twist_max_deg_per_lbf = e.number("max_tip_deg_per_lb", p.elastic_twist_min_deg_per_lbf, 0.0);
       p.elastic_twist_time_constant_s = e.number("load_filter_time_constant_s", 0.005, 1.0);
     }
-    p.lag_damper_force_N = column_table(t, "lag_damper_table", "rate_m_per_s", "force_N");
+    p.lag_damper_force_N = column_table(t, "lag_damper_table", "rate_m_per_s", "force_N", coverage);
     const Table a = t.table("airfoil");
-    const auto grid = [](const CsvData& csv) { return table_from_grid(csv); };
-    p.airfoil = Airfoil(table_at(a, "cl_c81_table", grid), table_at(a, "cd_c81_table", grid),
-                        column_table(a, "extension_360_table", "alpha_deg", "cl"),
-                        column_table(a, "extension_360_table", "alpha_deg", "cd"));
+    p.airfoil = Airfoil(c81_table(a, "cl_c81_table", "cl", coverage), c81_table(a, "cd_c81_table", "cd", coverage),
+                        column_table(a, "extension_360_table", "alpha_deg", "cl", coverage),
+                        column_table(a, "extension_360_table", "alpha_deg", "cd", coverage));
     cfg.inflow.radius_m = p.radius_m;
     cfg.inflow.min_height_over_radius = t.number("ground_effect_min_height_over_radius", 0.25, 2.0);
   }
@@ -221,17 +335,17 @@ AircraftConfig load_aircraft(const std::filesystem::path& dir, const std::string
     Fuselage::Params& p = cfg.fuselage;
     p.reference_body_m = read_station(t, "reference_", cg_fs, cg_wl);
     p.fade_speed_mps = t.number("fade_speed_ftps", 1.0, 100.0) * u::m_per_ft;
-    p.drag_ft2 = column_table(t, "alpha_table", "alpha_deg", "drag_over_q_ft2");
-    p.lift_ft2 = column_table(t, "alpha_table", "alpha_deg", "lift_over_q_ft2");
-    p.pitch_ft3 = column_table(t, "alpha_table", "alpha_deg", "pitch_moment_over_q_ft3");
-    p.side_ft2 = column_table(t, "psi_table", "psi_deg", "side_force_over_q_ft2");
-    p.roll_ft3 = column_table(t, "psi_table", "psi_deg", "roll_moment_over_q_ft3");
-    p.yaw_ft3 = column_table(t, "psi_table", "psi_deg", "yaw_moment_over_q_ft3");
-    p.dlift_ft2 = column_table(t, "psi_table", "psi_deg", "delta_lift_over_q_ft2");
-    p.ddrag_ft2 = column_table(t, "abs_psi_table", "abs_psi_deg", "delta_drag_over_q_ft2");
-    p.dpitch_ft3 = column_table(t, "abs_psi_table", "abs_psi_deg", "delta_pitch_moment_over_q_ft3");
+    p.drag_ft2 = column_table(t, "alpha_table", "alpha_deg", "drag_over_q_ft2", coverage);
+    p.lift_ft2 = column_table(t, "alpha_table", "alpha_deg", "lift_over_q_ft2", coverage);
+    p.pitch_ft3 = column_table(t, "alpha_table", "alpha_deg", "pitch_moment_over_q_ft3", coverage);
+    p.side_ft2 = column_table(t, "psi_table", "psi_deg", "side_force_over_q_ft2", coverage);
+    p.roll_ft3 = column_table(t, "psi_table", "psi_deg", "roll_moment_over_q_ft3", coverage);
+    p.yaw_ft3 = column_table(t, "psi_table", "psi_deg", "yaw_moment_over_q_ft3", coverage);
+    p.dlift_ft2 = column_table(t, "psi_table", "psi_deg", "delta_lift_over_q_ft2", coverage);
+    p.ddrag_ft2 = column_table(t, "abs_psi_table", "abs_psi_deg", "delta_drag_over_q_ft2", coverage);
+    p.dpitch_ft3 = column_table(t, "abs_psi_table", "abs_psi_deg", "delta_pitch_moment_over_q_ft3", coverage);
     const auto axis = t.numbers("interference_a1s_columns_deg", -30.0, 30.0, 2, 20);
-    p.wash = wash_tables(t, axis);
+    p.wash = wash_tables(t, axis, coverage);
   }
 
   // Empennage.
@@ -240,22 +354,22 @@ AircraftConfig load_aircraft(const std::filesystem::path& dir, const std::string
     const Table s = root.table("stabilator");
     p.stab_area_m2 = s.number("area_ft2", 1.0, 500.0) * u::m_per_ft * u::m_per_ft;
     p.stab_body_m = read_station(s, "", cg_fs, cg_wl);
-    p.stab_cl = column_table(s, "table", "alpha_deg", "cl");
-    p.stab_cd = column_table(s, "table", "alpha_deg", "cd");
+    p.stab_cl = column_table(s, "table", "alpha_deg", "cl", coverage);
+    p.stab_cd = column_table(s, "table", "alpha_deg", "cd", coverage);
     p.stab_downwash_deg =
-        column_table(s, "downwash_table", "alpha_fuselage_deg", "fuselage_downwash_at_stabilator_deg");
-    p.stab_q_ratio = column_table(s, "q_ratio_table", "alpha_deg", "dynamic_pressure_ratio");
-    p.stab_wash = wash_tables(s, s.numbers("interference_a1s_columns_deg", -30.0, 30.0, 2, 20));
+        column_table(s, "downwash_table", "alpha_fuselage_deg", "fuselage_downwash_at_stabilator_deg", coverage);
+    p.stab_q_ratio = column_table(s, "q_ratio_table", "alpha_deg", "dynamic_pressure_ratio", coverage);
+    p.stab_wash = wash_tables(s, s.numbers("interference_a1s_columns_deg", -30.0, 30.0, 2, 20), coverage);
     p.servo_a_s2 = s.number("servo_a_s2", 1e-4, 1.0);
     p.servo_b_s = s.number("servo_b_s", 1e-3, 5.0);
     p.servo_rate_limit_degps = s.number("servo_rate_limit_degps", 0.1, 200.0);
     const Table f = root.table("fin");
     p.fin_area_m2 = f.number("area_ft2", 1.0, 500.0) * u::m_per_ft * u::m_per_ft;
     p.fin_body_m = read_station(f, "", cg_fs, cg_wl);
-    p.fin_cy = column_table(f, "table", "beta_deg", "cy");
-    p.fin_cd = column_table(f, "table", "beta_deg", "cd");
-    p.fin_q_ratio = column_table(f, "q_ratio_table", "beta_deg", "dynamic_pressure_ratio");  // symmetric: same vs psi
-    p.fin_sidewash_deg = column_table(f, "sidewash_table", "psi_deg", "fuselage_sidewash_at_fin_deg");
+    p.fin_cy = column_table(f, "table", "beta_deg", "cy", coverage);
+    p.fin_cd = column_table(f, "table", "beta_deg", "cd", coverage);
+    p.fin_q_ratio = column_table(f, "q_ratio_table", "beta_deg", "dynamic_pressure_ratio", coverage);  // symmetric: same vs psi
+    p.fin_sidewash_deg = column_table(f, "sidewash_table", "psi_deg", "fuselage_sidewash_at_fin_deg", coverage);
   }
 
   // Controls.
@@ -294,6 +408,7 @@ AircraftConfig load_aircraft(const std::filesystem::path& dir, const std::string
   }
 
   root.finish();
+  coverage.finish();
   return cfg;
 }
 

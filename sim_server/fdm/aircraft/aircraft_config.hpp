@@ -4,7 +4,9 @@
 // the data set's units in its key names (radius_ft, chord_ft, ...); the
 // conversion to SI happens here, once. Unknown keys, values out of range,
 // missing or malformed tables are refused (ConfigError / TableError naming
-// the file, the key or row, and the allowed range) before any work starts.
+// the file, the key or row, and the allowed range) before any work starts;
+// so is a table that does not span what <dir>/tables.toml says it must, or
+// holds an entry beyond its bounds there (docs/fdm.md "Table coverage").
 
 #include <filesystem>
 #include <string>

@@ -117,3 +117,71 @@ TEST(AircraftConfig, LoadingsMoveTheCgAndEveryStationWithIt) {
     EXPECT_NE(m.find("\"public_16400\""), std::string::npos) << m;
   }
 }
+
+// Table coverage (data/uh60a/tables.toml, docs/fdm.md "Table coverage"): a
+// table cut at a line end still parses, so what it must span comes from the
+// folder's description, and absurd entries from its bounds.
+namespace {
+// A copy of data/uh60a with `file` cut to its first `lines` lines (the header included).
+fs::path truncated_copy(const std::string& tag, const std::string& file, std::size_t lines) {
+  const fs::path dir = fs::temp_directory_path() / ("pilcfd_uh60a_" + tag);
+  fs::remove_all(dir);
+  fs::copy(test::uh60a_dir(), dir);
+  std::ifstream in(test::uh60a_dir() / file);
+  std::string text;
+  std::string line;
+  for (std::size_t k = 0; k < lines && std::getline(in, line); ++k) {
+    text += line + "\n";
+  }
+  std::ofstream(dir / file) << text;
+  return dir;
+}
+}  // namespace
+
+TEST(TableCoverage, RefusesAStabilatorTableCutToItsFirstRows) {
+  const fs::path dir = truncated_copy("stab_cut", "stabilator.csv", 6);  // alpha -90 .. -50 deg
+  const std::string m = error_of(dir);
+  EXPECT_NE(m.find("stabilator.table"), std::string::npos) << m;
+  EXPECT_NE(m.find("stabilator.csv: axis alpha_deg spans [-90, -50] but must span [-90, 90]"), std::string::npos)
+      << m;
+  EXPECT_NE(m.find("tables.toml"), std::string::npos) << m;
+  fs::remove_all(dir);
+}
+
+TEST(TableCoverage, RefusesAC81TableCutToMachZeroToPointOne) {
+  const fs::path dir = truncated_copy("c81_cut", "sc1095_c81_cl.csv", 3);  // Mach 0 and 0.1
+  const std::string m = error_of(dir);
+  EXPECT_NE(m.find("main_rotor.airfoil.cl_c81_table"), std::string::npos) << m;
+  EXPECT_NE(m.find("sc1095_c81_cl.csv: axis mach spans [0, 0.1] but must span [0, 1]"), std::string::npos) << m;
+  fs::remove_all(dir);
+}
+
+TEST(TableCoverage, RefusesAnAbsurdEntryByTheTablesBounds) {
+  // Line 3 of stabilator.csv: alpha -80 deg, cd 1.161, cl -0.294.
+  fs::path dir = edited_copy("stab_1e308", "stabilator.csv", "-80.0,1.161,-0.294", "-80.0,1.161,1e308");
+  std::string m = error_of(dir);
+  EXPECT_NE(m.find("stabilator.csv: row 3, column \"cl\": 1e+308 is outside [-5, 5]"), std::string::npos) << m;
+  EXPECT_NE(m.find("stabilator.csv.cl.within"), std::string::npos) << m;
+  fs::remove_all(dir);
+  // The same in a C81 grid: a cell names its row and its column.
+  dir = edited_copy("c81_1e308", "sc1095_c81_cd.csv", "0.0000,0.7014,", "0.0000,1e308,");
+  m = error_of(dir);
+  EXPECT_NE(m.find("sc1095_c81_cd.csv: row 2, column \"-32.0000\" (cd): 1e+308 is outside [0, 5]"),
+            std::string::npos)
+      << m;
+  fs::remove_all(dir);
+}
+
+TEST(TableCoverage, EveryTableNeedsAnEntryAndEveryEntryATable) {
+  // aircraft.toml names a table the description does not cover.
+  fs::path dir = edited_copy("no_entry", "tables.toml", "[\"fin_q_ratio.csv\"]", "[\"fin_q_ratio_old.csv\"]");
+  std::string m = error_of(dir);
+  EXPECT_NE(m.find("tables.toml: fin_q_ratio.csv: required key is missing"), std::string::npos) << m;
+  fs::remove_all(dir);
+  // An axis without its span.
+  dir = edited_copy("no_span", "tables.toml", "beta_deg = { must_span = [-30.0, 30.0], within",
+                    "beta_deg = { within");
+  m = error_of(dir);
+  EXPECT_NE(m.find("fin_q_ratio.csv.beta_deg.must_span: required key is missing"), std::string::npos) << m;
+  fs::remove_all(dir);
+}
