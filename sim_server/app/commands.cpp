@@ -177,6 +177,9 @@ json trim_json(const fdm::TrimResult& t, const fdm::Trimmer& trimmer, double wei
   j["airframe_force_body_N"] = {{"fuselage_z", a.fuselage_force_body_N.z()},
                                 {"empennage_z", a.empennage_force_body_N.z()},
                                 {"fuselage_x", a.fuselage_force_body_N.x()}};
+  // Lookups beyond a table's axes at the trimmed state (clamped to the edge
+  // value), per table file, every table listed (docs/fdm.md "Table coverage").
+  j["table_range_queries"] = t.table_range_queries;
   return j;
 }
 
@@ -189,6 +192,13 @@ void print_trim_text(const json& j) {
             << "\n  main rotor: thrust " << j["main_rotor"]["thrust_N"] << " N, power "
             << j["main_rotor"]["power_hp"] << " hp; tail rotor thrust " << j["tail_rotor"]["thrust_N"]
             << " N; rotors " << j["total_power_hp"] << " hp, shaft (with losses) " << j["shaft_power_hp"] << " hp\n";
+  std::string beyond;
+  for (const auto& [table, n] : j["table_range_queries"].items()) {
+    if (n.get<std::uint64_t>() > 0) beyond += " " + table + " " + n.dump();
+  }
+  if (!beyond.empty()) {
+    std::cout << "  note: lookups beyond a table's range, clamped to its edge:" << beyond << "\n";
+  }
   if (j["vortex_ring_warning"].get<bool>()) {
     std::cout << "  WARNING: vortex-ring state (Pitt-Peters inflow not valid here): descent "
               << j["vortex_ring"]["descent_over_vh"] << " v_h, edgewise " << j["vortex_ring"]["edgewise_over_vh"]

@@ -119,6 +119,10 @@ nlohmann::json summary_json(const FlightRun& run, double wall_s, std::uint64_t d
   // Free flight in the vortex-ring state, where the Pitt-Peters inflow is not valid.
   j["vortex_ring_warning"] = f.vortex_ring_warning;
   j["vortex_ring_time_s"] = f.vortex_ring_time_s;
+  // The flight model's lookups beyond a table's axes over the whole flight
+  // (clamped to the edge value), per table file, every table listed
+  // (docs/fdm.md "Table coverage").
+  j["table_range_queries"] = run.model().table_range_queries();
   const auto& t = run.trim();
   j["trim"] = {{"converged", t.converged},
                {"residual", t.residual},

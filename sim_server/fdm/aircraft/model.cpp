@@ -18,6 +18,29 @@ Model::Model(AircraftConfig cfg)
       m_tail(m_cfg.tail_rotor), m_fuselage(m_cfg.fuselage), m_empennage(m_cfg.empennage),
       m_drive(m_cfg.drive_train), m_body(m_cfg.body) {}
 
+TableRangeQueries Model::table_range_queries() const {
+  TableRangeQueries out;
+  const MainRotor::Params& r = m_rotor.params();
+  r.twist_deg.count_range_queries(out);  // looked up once, at construction
+  r.lag_damper_force_N.count_range_queries(out);
+  r.airfoil.count_range_queries(out);
+  const Fuselage::Params& f = m_fuselage.params();
+  for (const Table1D* t : {&f.drag_ft2, &f.lift_ft2, &f.pitch_ft3, &f.side_ft2, &f.roll_ft3, &f.yaw_ft3,
+                           &f.dlift_ft2, &f.ddrag_ft2, &f.dpitch_ft3}) {
+    t->count_range_queries(out);
+  }
+  f.wash.normal.count_range_queries(out);
+  f.wash.inplane.count_range_queries(out);
+  const Empennage::Params& e = m_empennage.params();
+  for (const Table1D* t : {&e.stab_cl, &e.stab_cd, &e.stab_downwash_deg, &e.stab_q_ratio, &e.fin_cy, &e.fin_cd,
+                           &e.fin_q_ratio, &e.fin_sidewash_deg}) {
+    t->count_range_queries(out);
+  }
+  e.stab_wash.normal.count_range_queries(out);
+  e.stab_wash.inplane.count_range_queries(out);
+  return out;
+}
+
 // One evaluation's intermediate results, filled stage by stage in the order
 // of model.hpp; a stage reads only what the stages before it wrote.
 struct Model::Evaluation {

@@ -27,7 +27,10 @@
 //
 // derivative() is pure: state, inputs -> state derivative (and optionally the
 // diagnostics of that evaluation). Nothing here reads a clock; integration
-// lives in integrator.hpp.
+// lives in integrator.hpp. Beside it, as a diagnostic that changes no
+// result, each table counts its lookups outside its axes
+// (table_range_queries(); core/table.hpp): a Model and its copies count on
+// their own, one thread per model.
 
 #include <Eigen/Core>
 #include <optional>
@@ -117,6 +120,10 @@ class Model {
   const MainRotor& main_rotor() const { return m_rotor; }
   const TailRotor& tail_rotor() const { return m_tail; }
   const DriveTrain& drive_train() const { return m_drive; }
+  // Lookups outside a table's axes (clamped to its edge) since this model
+  // (or the model it was copied from) was built, per table file; every
+  // table the model looks up is listed, zero counts included.
+  TableRangeQueries table_range_queries() const;
 
  private:
   struct Evaluation;  // one evaluation's stage results (model.cpp)

@@ -56,17 +56,17 @@ Axis::Axis(std::vector<double> values, const std::string& what) : m_values(std::
   m_inv_step = 1.0 / step;
 }
 
-void Axis::locate(double x, std::size_t& i, double& t) const {
+bool Axis::locate(double x, std::size_t& i, double& t) const {
   const std::size_t n = m_values.size();
   if (!(x > m_values.front())) {  // also catches NaN: clamps to the first point
     i = 0;
     t = 0.0;
-    return;
+    return !(x == m_values.front());
   }
   if (x >= m_values.back()) {
     i = n - 2;
     t = 1.0;
-    return;
+    return x > m_values.back();
   }
   if (m_uniform) {
     i = std::min(static_cast<std::size_t>((x - m_values.front()) * m_inv_step), n - 2);
@@ -75,10 +75,11 @@ void Axis::locate(double x, std::size_t& i, double& t) const {
     i = static_cast<std::size_t>(it - m_values.begin()) - 1;
   }
   t = (x - m_values[i]) / (m_values[i + 1] - m_values[i]);
+  return false;
 }
 
-Table1D::Table1D(std::vector<double> x, std::vector<double> y, const std::string& what)
-    : m_x(std::move(x), what), m_y(std::move(y)) {
+Table1D::Table1D(std::vector<double> x, std::vector<double> y, const std::string& what, std::string name)
+    : m_x(std::move(x), what), m_y(std::move(y)), m_name(name.empty() ? what : std::move(name)) {
   if (m_y.size() != m_x.size()) {
     throw TableError(what + ": " + std::to_string(m_x.size()) + " axis points but " +
                      std::to_string(m_y.size()) + " values");
@@ -88,14 +89,16 @@ Table1D::Table1D(std::vector<double> x, std::vector<double> y, const std::string
 double Table1D::operator()(double x) const {
   std::size_t i = 0;
   double t = 0.0;
-  m_x.locate(x, i, t);
+  if (m_x.locate(x, i, t)) {
+    ++m_range_queries;
+  }
   return m_y[i] + t * (m_y[i + 1] - m_y[i]);
 }
 
 Table2D::Table2D(std::vector<double> x, std::vector<double> y, std::vector<double> values,
-                 const std::string& what)
+                 const std::string& what, std::string name)
     : m_x(std::move(x), what + " (row axis)"), m_y(std::move(y), what + " (column axis)"),
-      m_v(std::move(values)) {
+      m_v(std::move(values)), m_name(name.empty() ? what : std::move(name)) {
   if (m_v.size() != m_x.size() * m_y.size()) {
     throw TableError(what + ": expected " + std::to_string(m_x.size() * m_y.size()) +
                      " values, found " + std::to_string(m_v.size()));
@@ -107,8 +110,11 @@ double Table2D::operator()(double x, double y) const {
   std::size_t j = 0;
   double tx = 0.0;
   double ty = 0.0;
-  m_x.locate(x, i, tx);
-  m_y.locate(y, j, ty);
+  const bool outside_x = m_x.locate(x, i, tx);
+  const bool outside_y = m_y.locate(y, j, ty);
+  if (outside_x || outside_y) {
+    ++m_range_queries;
+  }
   const std::size_t ny = m_y.size();
   const double* r0 = &m_v[i * ny + j];
   const double* r1 = r0 + ny;
@@ -194,7 +200,7 @@ CsvData read_csv(const std::filesystem::path& file) {
 Table1D table_from_columns(const CsvData& csv, const std::string& x_column,
                            const std::string& y_column) {
   return Table1D(csv.column_values(x_column), csv.column_values(y_column),
-                 csv.file.string() + ": column " + x_column);
+                 csv.file.string() + ": column " + x_column, csv.file.filename().string());
 }
 
 namespace {
@@ -212,7 +218,7 @@ Table2D grid_with_axis(const CsvData& csv, const std::vector<double>& column_axi
     v.insert(v.end(), r.begin() + 1, r.end());
   }
   return Table2D(std::move(x), column_axis, std::move(v),
-                 csv.file.string() + ": column " + csv.header[0]);
+                 csv.file.string() + ": column " + csv.header[0], csv.file.filename().string());
 }
 
 }  // namespace

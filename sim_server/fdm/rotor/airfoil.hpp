@@ -19,6 +19,13 @@ class Airfoil {
   };
   Coefficients evaluate(double alpha_rad, double mach) const;
   double c81_limit_deg() const { return m_limit_deg; }
+  // Adds the four tables' lookups outside their axes (core/table.hpp).
+  void count_range_queries(TableRangeQueries& out) const {
+    m_cl_c81.count_range_queries(out);
+    m_cd_c81.count_range_queries(out);
+    m_cl_360.count_range_queries(out);
+    m_cd_360.count_range_queries(out);
+  }
 
  private:
   Table2D m_cl_c81;

@@ -30,6 +30,16 @@ std::string fmt(double v, int prec = 4) {
   return os.str();
 }
 
+// The lookups counted between two snapshots of a model's counts.
+TableRangeQueries queries_since(const TableRangeQueries& before, const TableRangeQueries& after) {
+  TableRangeQueries out = after;
+  for (auto& [name, n] : out) {
+    const auto it = before.find(name);
+    n -= it != before.end() ? it->second : 0;
+  }
+  return out;
+}
+
 }  // namespace
 
 Trimmer::Trimmer(const Model& model, TrimOptions options)
@@ -232,6 +242,7 @@ TrimResult Trimmer::solve_newton(const FlightCondition& fc, const TrimResult* st
         // Confirm on a longer settle (the short ones may hide a slow transient).
         RevolutionAverage avg;
         StateVector xc = x_rot;
+        const TableRangeQueries before = m_model.table_range_queries();
         const Vec6 rc = evaluate(z, xc, m_opt.check_settle_revs, &avg);
         if (scaled_norm(rc) < m_opt.tolerance) {
           ok = true;
@@ -239,6 +250,7 @@ TrimResult Trimmer::solve_newton(const FlightCondition& fc, const TrimResult* st
           r = rc;
           rn = scaled_norm(rc);
           res.average = avg;
+          res.table_range_queries = queries_since(before, m_model.table_range_queries());
           break;
         }
         x_rot = xc;
@@ -280,7 +292,9 @@ TrimResult Trimmer::solve_newton(const FlightCondition& fc, const TrimResult* st
     res.roll_rad = z[4] * d2r;
     res.pitch_rad = z[5] * d2r;
     if (!ok) {
+      const TableRangeQueries before = m_model.table_range_queries();
       evaluate(z, x_rot, 1, &res.average);
+      res.table_range_queries = queries_since(before, m_model.table_range_queries());
     }
     res.state = body_state(fc, res.roll_rad, res.pitch_rad, x_rot);
     if (ok) {

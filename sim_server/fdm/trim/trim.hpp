@@ -90,6 +90,11 @@ struct TrimResult {
   DriveTrain::Power power;     // engine shaft power with transmission and accessory losses
   VortexRingCheck vortex_ring; // the trimmed condition against the vortex-ring-state region
   double omega_radps = 0.0;
+  // Table lookups outside a table's axes (clamped, core/table.hpp) in the
+  // revolutions that gave `average` (the confirming settle and its averaged
+  // revolution), per table file, zeros included: the trimmed state's, not
+  // the search's.
+  TableRangeQueries table_range_queries;
 };
 
 class Trimmer {

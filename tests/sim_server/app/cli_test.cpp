@@ -161,3 +161,19 @@ TEST(SimCli, RunRendersThePlotsWithTheScriptBesideTheExecutable) {
     EXPECT_TRUE(std::filesystem::exists(dir / png)) << png;
   }
 }
+
+// Lookups beyond a table's range are reported, per table file, in the trim
+// JSON and noted in the text (docs/fdm.md "Table coverage"): a vertical
+// descent meets the stabilator at 90 deg, beyond its q-ratio table's 30 deg.
+TEST(SimCli, TrimReportsLookupsBeyondATablesRange) {
+  CliRun r = run("trim " + aircraft + " --speed-kt 0 --climb-fpm -1500 --json");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("table_range_queries")) << r.out;
+  EXPECT_GT(j.at("table_range_queries").at("stabilator_q_ratio.csv").get<std::uint64_t>(), 0u) << r.out;
+  EXPECT_EQ(j.at("table_range_queries").at("sc1095_c81_cl.csv").get<std::uint64_t>(), 0u) << r.out;
+  r = run("trim " + aircraft + " --speed-kt 0 --climb-fpm -1500");
+  EXPECT_NE(r.out.find("lookups beyond a table's range, clamped to its edge: stabilator_q_ratio.csv"),
+            std::string::npos)
+      << r.out;
+}

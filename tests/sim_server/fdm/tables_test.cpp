@@ -90,3 +90,39 @@ TEST(Airfoil, C81WithinRangeAnd360Outside) {
   const double slope = (af.evaluate(deg_to_rad(4.0), 0.3).cl - af.evaluate(deg_to_rad(0.0), 0.3).cl) / 4.0;
   EXPECT_NEAR(slope, 0.107, 0.01);
 }
+
+// A clamped lookup is counted (core/table.hpp), never silent; the value is
+// the same as without counting.
+TEST(Table1D, CountsLookupsOutsideItsAxis) {
+  const Table1D t({0.0, 1.0, 3.0}, {10.0, 20.0, 0.0}, "t", "t.csv");
+  EXPECT_EQ(t.name(), "t.csv");
+  EXPECT_DOUBLE_EQ(t(0.0), 10.0);  // the end points are inside
+  EXPECT_DOUBLE_EQ(t(3.0), 0.0);
+  EXPECT_DOUBLE_EQ(t(2.0), 10.0);
+  EXPECT_EQ(t.range_queries(), 0u);
+  EXPECT_DOUBLE_EQ(t(-5.0), 10.0);
+  EXPECT_DOUBLE_EQ(t(99.0), 0.0);
+  EXPECT_DOUBLE_EQ(t(std::nan("")), 10.0);  // NaN clamps to the first point, and counts
+  EXPECT_EQ(t.range_queries(), 3u);
+  // A copy counts on its own.
+  const Table1D c = t;
+  c(100.0);
+  EXPECT_EQ(c.range_queries(), 4u);
+  EXPECT_EQ(t.range_queries(), 3u);
+  TableRangeQueries q;
+  t.count_range_queries(q);
+  c.count_range_queries(q);
+  EXPECT_EQ(q.at("t.csv"), 7u);
+}
+
+TEST(Table2D, CountsALookupOutsideEitherAxisOnce) {
+  const Table2D t({0.0, 1.0}, {0.0, 1.0, 2.0}, {0.0, 10.0, 20.0, 1.0, 11.0, 21.0}, "g");
+  EXPECT_EQ(t.name(), "g");
+  t(0.5, 0.5);
+  t(1.0, 2.0);
+  EXPECT_EQ(t.range_queries(), 0u);
+  t(-1.0, 5.0);  // both axes: one lookup
+  t(0.5, 2.5);
+  t(1.5, 1.0);
+  EXPECT_EQ(t.range_queries(), 3u);
+}

@@ -442,3 +442,25 @@ TEST(PitchBudget, PartsAddUpAndEachHasItsPhysicalSign) {
     EXPECT_GT(b.wash_normal, 1.0) << kt;  // inside the rotor wake from 40 kt on
   }
 }
+
+// A lookup beyond a table's axis is counted, per table file, for the trimmed
+// state (docs/fdm.md "Table coverage"). In a vertical descent the free
+// stream meets the stabilator at about 90 deg, beyond the q-ratio table's
+// +-30 deg; in level flight at 120 kt every lookup is inside its table.
+TEST(Trim, LookupsBeyondATableAreCountedForTheTrimmedState) {
+  const TrimResult descent = trimmer().solve(level(0.0, -1500.0));
+  ASSERT_TRUE(descent.converged) << descent.residual;
+  EXPECT_GT(descent.table_range_queries.at("stabilator_q_ratio.csv"), 0u);
+  EXPECT_EQ(descent.table_range_queries.at("sc1095_c81_cl.csv"), 0u);
+  const TrimResult cruise = trimmer().solve(level(120.0));
+  ASSERT_TRUE(cruise.converged) << cruise.residual;
+  EXPECT_EQ(cruise.table_range_queries.size(), 18u);  // every table the model looks up
+  for (const auto& [table, n] : cruise.table_range_queries) {
+    EXPECT_EQ(n, 0u) << table;
+  }
+  // The counting changes no number of the trim: a fresh model gives the same.
+  const Trimmer fresh(Model(test::uh60a()));
+  const TrimResult again = fresh.solve(level(120.0));
+  EXPECT_EQ(again.pitch_rad, cruise.pitch_rad);
+  EXPECT_EQ(again.controls.collective, cruise.controls.collective);
+}
