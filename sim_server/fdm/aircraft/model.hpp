@@ -120,9 +120,10 @@ class Model {
   const MainRotor& main_rotor() const { return m_rotor; }
   const TailRotor& tail_rotor() const { return m_tail; }
   const DriveTrain& drive_train() const { return m_drive; }
-  // Lookups outside a table's axes (clamped to its edge) since this model
-  // (or the model it was copied from) was built, per table file; every
-  // table the model looks up is listed, zero counts included.
+  // Lookups outside a table's axes (clamped to its edge), per table file,
+  // every table the model looks up listed, zero counts included. Counted
+  // since the tables were loaded (load_aircraft gives zeros; a copy of a
+  // model or of its AircraftConfig carries the counts so far).
   TableRangeQueries table_range_queries() const;
 
  private:

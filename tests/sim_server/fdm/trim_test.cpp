@@ -7,6 +7,7 @@
 #include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "fdm/aircraft/integrator.hpp"
 #include "fdm/core/frames.hpp"
@@ -454,7 +455,16 @@ TEST(Trim, LookupsBeyondATableAreCountedForTheTrimmedState) {
   EXPECT_EQ(descent.table_range_queries.at("sc1095_c81_cl.csv"), 0u);
   const TrimResult cruise = trimmer().solve(level(120.0));
   ASSERT_TRUE(cruise.converged) << cruise.residual;
-  EXPECT_EQ(cruise.table_range_queries.size(), 18u);  // every table the model looks up
+  // Every table the model looks up is listed: as many as the folder's
+  // description has entries (the loader uses every entry, so a table added
+  // to the loader but not to Model::table_range_queries() shows here).
+  std::ifstream desc(test::uh60a_dir() / "tables.toml");
+  std::size_t entries = 0;
+  for (std::string line; std::getline(desc, line);) {
+    entries += line.rfind("[\"", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(entries, 18u);
+  EXPECT_EQ(cruise.table_range_queries.size(), entries);
   for (const auto& [table, n] : cruise.table_range_queries) {
     EXPECT_EQ(n, 0u) << table;
   }
