@@ -7,6 +7,7 @@
 #include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "fdm/aircraft/integrator.hpp"
 #include "fdm/core/frames.hpp"
@@ -441,4 +442,35 @@ TEST(PitchBudget, PartsAddUpAndEachHasItsPhysicalSign) {
     }
     EXPECT_GT(b.wash_normal, 1.0) << kt;  // inside the rotor wake from 40 kt on
   }
+}
+
+// A lookup beyond a table's axis is counted, per table file, for the trimmed
+// state (docs/fdm.md "Table coverage"). In a vertical descent the free
+// stream meets the stabilator at about 90 deg, beyond the q-ratio table's
+// +-30 deg; in level flight at 120 kt every lookup is inside its table.
+TEST(Trim, LookupsBeyondATableAreCountedForTheTrimmedState) {
+  const TrimResult descent = trimmer().solve(level(0.0, -1500.0));
+  ASSERT_TRUE(descent.converged) << descent.residual;
+  EXPECT_GT(descent.table_range_queries.at("stabilator_q_ratio.csv"), 0u);
+  EXPECT_EQ(descent.table_range_queries.at("sc1095_c81_cl.csv"), 0u);
+  const TrimResult cruise = trimmer().solve(level(120.0));
+  ASSERT_TRUE(cruise.converged) << cruise.residual;
+  // Every table the model looks up is listed: as many as the folder's
+  // description has entries (the loader uses every entry, so a table added
+  // to the loader but not to Model::table_range_queries() shows here).
+  std::ifstream desc(test::uh60a_dir() / "tables.toml");
+  std::size_t entries = 0;
+  for (std::string line; std::getline(desc, line);) {
+    entries += line.rfind("[\"", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(entries, 18u);
+  EXPECT_EQ(cruise.table_range_queries.size(), entries);
+  for (const auto& [table, n] : cruise.table_range_queries) {
+    EXPECT_EQ(n, 0u) << table;
+  }
+  // The counting changes no number of the trim: a fresh model gives the same.
+  const Trimmer fresh(Model(test::uh60a()));
+  const TrimResult again = fresh.solve(level(120.0));
+  EXPECT_EQ(again.pitch_rad, cruise.pitch_rad);
+  EXPECT_EQ(again.controls.collective, cruise.controls.collective);
 }
