@@ -225,6 +225,7 @@ TEST(SimCli, PitchBudgetRefusesNanAndUnknownFlagsWithStatus2) {
   }
   EXPECT_EQ(budget(aircraft + " --no-such-flag").rc, 2);
   EXPECT_EQ(budget("--help").rc, 0);
+}
 
 // Lookups beyond a table's range are reported, per table file, in the trim
 // JSON and noted in the text (docs/fdm.md "Table coverage"): a vertical
