@@ -51,7 +51,7 @@ add_library(pilcfd_cfd_parallel STATIC parallel/mpi_comm.cpp)
 add_library(pilcfd::cfd_parallel ALIAS pilcfd_cfd_parallel)
 target_link_libraries(pilcfd_cfd_parallel PUBLIC pilcfd_cfd_core MPI::MPI_CXX PRIVATE pilcfd_warnings)
 
-add_library(pilcfd_cfd_io STATIC io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/airwake_hdf5.cpp)
+add_library(pilcfd_cfd_io STATIC io/collective.cpp io/checkpoint.cpp io/vtk.cpp io/slices.cpp io/airwake_hdf5.cpp)
 add_library(pilcfd::cfd_io ALIAS pilcfd_cfd_io)
 target_link_libraries(pilcfd_cfd_io PUBLIC pilcfd_cfd_parallel PRIVATE HDF5::HDF5 pilcfd_warnings)
 

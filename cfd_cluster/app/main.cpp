@@ -12,7 +12,9 @@
 #include "config/case_config.hpp"
 #include "coupled/coupled_solver.hpp"
 #include "exchange/freed_memory.hpp"
+#include "io/collective.hpp"
 #include "mpmd/mpmd.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
 #include "run/solver_run.hpp"
 
@@ -20,17 +22,24 @@ namespace {
 
 using namespace pilcfd::cfd;
 
-void print_result(const nlohmann::json& result, bool json) {
-  if (json) {
-    std::cout << result.dump(2) << std::endl;
-    return;
-  }
+void print_summary(const nlohmann::json& result) {
   std::cout << "cells " << result["cells"] << ", ranks " << result["ranks"] << ", " << result["steps"]
             << " steps: wall " << result["wall_s_per_step_p50"] << " s/step (p50), real-time factor "
             << result["real_time_factor"] << "\n";
   if (result.contains("disk_mean_velocity_mps"))
     std::cout << "disk mean velocity " << result["disk_mean_velocity_mps"] << " m/s, v_h " << result["momentum_vh_mps"]
               << " m/s, ratio " << result["disk_velocity_over_vh"] << "\n";
+}
+
+// The result on stdout; throws when it cannot be written (stdout redirected
+// to a full disk), so a run never ends 0 with its result cut short.
+void print_result(const nlohmann::json& result, bool json) {
+  if (json)
+    std::cout << result.dump(2) << "\n";
+  else
+    print_summary(result);
+  std::cout.flush();
+  if (!std::cout) throw OutputError("the result could not be written to stdout");
 }
 
 }  // namespace
@@ -48,7 +57,9 @@ int main(int argc, char** argv) {
   long long steps = -1;
   bool bench = false, json = false, unbounded = false, sequential = false;
   app.add_option("--case", case_file, "scenario TOML")->required();
-  app.add_option("--steps", steps, "steps to run (standalone; default: cfd.numerics.steps)");
+  // The range of cfd.numerics.steps (docs/scenario-cfd.md).
+  app.add_option("--steps", steps, "steps to run (standalone; 0 to 100000000, default: cfd.numerics.steps)")
+      ->check(CLI::Range(0LL, 100000000LL));
   app.add_option("--out", out_dir, "output folder (default: cfd.output.dir)");
   app.add_flag("--bench", bench, "benchmark: no file output, timing statistics");
   app.add_flag("--json", json, "print the result as JSON");
@@ -60,16 +71,19 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+    // pilcfd::cli::parse's statuses (help 0, any refusal 2), printed by rank 0 only.
+    const int printed = rank == 0 ? app.exit(e) : e.get_exit_code();
+    const int rc = printed == 0 ? 0 : pilcfd::cli::k_bad_input;
     leave_mpmd(world);
     MPI_Finalize();
     return rc;
   }
   int rc = 0;
+  bool coupled = false;
   try {
     if (provided < MPI_THREAD_FUNNELED) throw std::runtime_error("the MPI library gives no MPI_THREAD_FUNNELED");
     CaseConfig cfg = load_case(case_file);
-    const bool coupled = world.coupled() || !exchange_dir.empty();
+    coupled = world.coupled() || !exchange_dir.empty();
     if (coupled && !cfg.coupling.enabled)
       throw pilcfd::config::ConfigError(case_file + ": coupling.mode: a coupled run needs [coupling] mode = \"full\"");
     RunOptions opt;
@@ -95,7 +109,14 @@ int main(int argc, char** argv) {
     }
   } catch (const pilcfd::config::ConfigError& e) {
     if (rank == 0) std::fprintf(stderr, "pilcfd-cfd-solver: refused: %s\n", e.what());
-    rc = 2;
+    rc = pilcfd::cli::k_bad_input;
+  } catch (const OutputError& e) {
+    // Thrown on every rank together with the same message (io/collective.hpp):
+    // reported once; what is under a final name is complete, the airwake
+    // database is not written. Coupled, the bridge waits on the ranks: abort.
+    if (rank == 0) std::fprintf(stderr, "pilcfd-cfd-solver: error: %s\n", e.what());
+    if (coupled) MPI_Abort(MPI_COMM_WORLD, 1);
+    rc = 1;
   } catch (const std::exception& e) {
     // Run-time errors can be local to one rank: report and abort the job so
     // no rank waits forever in a collective.

@@ -9,6 +9,7 @@
 #include "bridge/bridge_node.hpp"
 #include "exchange/freed_memory.hpp"
 #include "mpmd/mpmd.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
 
 int main(int argc, char** argv) {
@@ -20,10 +21,9 @@ int main(int argc, char** argv) {
   std::string case_file, out_dir = "runs/cfd";
   app.add_option("--case", case_file, "scenario TOML (the coupled run's)")->required();
   app.add_option("--out", out_dir, "folder of cfd_bridge.json");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
+  // No numeric option; any refused command line exits 2 (help 0).
+  if (int parse_rc = 0; !pilcfd::cli::parse(app, argc, argv, parse_rc)) {
+    const int rc = parse_rc;
     pilcfd::cfd::leave_mpmd(world);
     MPI_Finalize();
     return rc;
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     rc = pilcfd::cfd::run_bridge(cfg, out_dir, world);
   } catch (const pilcfd::config::ConfigError& e) {
     std::fprintf(stderr, "pilcfd-cfd-bridge: refused: %s\n", e.what());
-    rc = 2;
+    rc = pilcfd::cli::k_bad_input;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pilcfd-cfd-bridge: error: %s\n", e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);

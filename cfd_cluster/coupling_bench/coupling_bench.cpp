@@ -10,6 +10,7 @@
 
 #include "coupling_bench/bench.hpp"
 #include "exchange/freed_memory.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
 
 int main(int argc, char** argv) {
@@ -24,22 +25,33 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "run folder (the job's outputs, logs, exchange files)");
   app.add_option("--ranks", run.ranks, "solver ranks")->check(CLI::Range(1, 64));
   app.add_option("--exchanges", run.exchanges, "exchanges to run")->check(CLI::Range(2, 1000000));
-  app.add_option("--thrust-lbf", run.thrust_lbf, "rotor thrust")->check(CLI::Range(1.0, 1e6));
+  app.add_option("--thrust-lbf", run.thrust_lbf, "rotor thrust")->check(pilcfd::cli::finite_range(1.0, 1e6));
   app.add_option("--transport", transport, "dds (bridge) or files")->check(CLI::IsMember({"dds", "files"}));
   app.add_option("--search", run.search, "cell search")->check(CLI::IsMember({"indexed", "kd_tree", "brute_force"}));
   app.add_flag("--unbounded", [&](std::int64_t) { run.bounded = false; }, "every rank searches every point");
   app.add_flag("--sequential", [&](std::int64_t) { run.overlap = false; }, "search after the step, not on its own thread");
-  app.add_option("--answer-timeout-s", run.answer_timeout_s, "give up on an answer after this long (default: cfd_timeout_s)");
-  app.add_option("--pause-s", run.pause_s, "the stand-in sleeps this long after each answer (idle CFD)")->check(CLI::Range(0.0, 60.0));
-  app.add_option("--kill-rank", run.kill_rank, "SIGKILL this solver rank ...");
-  app.add_option("--kill-after", run.kill_after, "... after this exchange");
+  // cfd_timeout_s's range (docs/scenario-cfd.md); 0: the case's.
+  app.add_option("--answer-timeout-s", run.answer_timeout_s, "give up on an answer after this long (0 - 600; default 0: cfd_timeout_s)")
+      ->check(pilcfd::cli::finite_range(0.0, 600.0));
+  app.add_option("--pause-s", run.pause_s, "the stand-in sleeps this long after each answer (idle CFD)")
+      ->check(pilcfd::cli::finite_range(0.0, 60.0));
+  auto* kill_rank = app.add_option("--kill-rank", run.kill_rank, "SIGKILL this solver rank (0 to --ranks - 1) ...")->check(CLI::Range(0, 63));
+  auto* kill_after = app.add_option("--kill-after", run.kill_after, "... after this exchange (1 to --exchanges - 1)")->check(CLI::Range(1, 999999));
+  kill_rank->needs(kill_after);
+  kill_after->needs(kill_rank);
   app.add_flag("--study", study, "the coupling study: every variant, a table and JSON");
   app.add_option("--study-brute-force-exchanges", brute_exchanges, "exchanges of the brute-force variants")->check(CLI::Range(5, 100000));
   app.add_option("--mpirun", programs.mpirun, "mpirun");
   app.add_option("--solver", programs.solver, "pilcfd-cfd-solver");
   app.add_option("--bridge", programs.bridge, "pilcfd-cfd-bridge");
   app.add_flag("--json", json, "print JSON");
-  CLI11_PARSE(app, argc, argv);
+  if (int rc = 0; !pilcfd::cli::parse(app, argc, argv, rc)) return rc;
+  // The ranges that depend on another option.
+  if (run.kill_rank >= run.ranks || (run.kill_after >= 0 && run.kill_after >= run.exchanges)) {
+    std::fprintf(stderr, "pilcfd-coupling-bench: --kill-rank %d --kill-after %d: the rank must be below --ranks %d and the exchange "
+                 "below --exchanges %d\n", run.kill_rank, run.kill_after, run.ranks, run.exchanges);
+    return pilcfd::cli::k_bad_input;
+  }
   run.case_file = case_file;
   run.out_dir = out;
   run.files = transport == "files";
@@ -61,7 +73,7 @@ int main(int argc, char** argv) {
     return r.value("job_exit_status", -1) == 0 || run.kill_rank >= 0 ? 0 : 1;
   } catch (const pilcfd::config::ConfigError& e) {
     std::fprintf(stderr, "pilcfd-coupling-bench: refused: %s\n", e.what());
-    return 2;
+    return pilcfd::cli::k_bad_input;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pilcfd-coupling-bench: error: %s\n", e.what());
     return 1;

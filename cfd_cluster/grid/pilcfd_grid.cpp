@@ -17,6 +17,7 @@
 
 #include "grid/axis.hpp"
 #include "grid/derived_grids.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/files.hpp"
 
 namespace {
@@ -41,15 +42,28 @@ int main(int argc, char** argv) {
   double value = 0.0;
   DerivedGridSpec spec;
   app.add_option("--base", base, "the base node file (default: the benchmark grid, from the repository root)");
-  app.add_option("--extend", spec.extend_ft, "L (ft): extend the base to +-L first (refined, ground)");
-  app.add_option("--refine", spec.refine_cells, "N: refine the base to N cells per 72 first (ground)")->check(CLI::PositiveNumber);
-  app.add_option("--grow", spec.grow_ft, "L (ft): continue the grid to +-L with cells growing by 1.1 (refined, ground)");
+  // The ranges (docs/cfd.md, "Running it"): lengths 1 - 100000 ft, cell
+  // counts 8 - 1000 per 72 base cells; the value's range depends on the kind.
+  app.add_option("--extend", spec.extend_ft, "L (ft, 1 - 100000): extend the base to +-L first (refined, ground)")
+      ->check(pilcfd::cli::finite_range(1.0, 1e5));
+  app.add_option("--refine", spec.refine_cells, "N (8 - 1000): refine the base to N cells per 72 first (ground)")
+      ->check(CLI::Range(8, 1000));
+  app.add_option("--grow", spec.grow_ft, "L (ft, 1 - 100000): continue the grid to +-L with cells growing by 1.1 (refined, ground)")
+      ->check(pilcfd::cli::finite_range(1.0, 1e5));
   const std::map<std::string, DerivedGridKind> kinds = {
       {"refined", DerivedGridKind::refined}, {"extended", DerivedGridKind::extended}, {"ground", DerivedGridKind::ground}};
   app.add_option("kind", kind, "refined | extended | ground")->required()->check(CLI::IsMember({"refined", "extended", "ground"}));
-  app.add_option("value", value, "refined: N cells per 72; extended: L (ft); ground: H (ft below the rotor plane)")->required();
+  app.add_option("value", value, "refined: N cells per 72 (8 - 1000); extended: L (ft, 1 - 100000); ground: H (ft below the rotor plane, 1 - 10000)")
+      ->required()
+      ->check(pilcfd::cli::finite_range(1.0, 1e5));
   app.add_option("out", out_path, "the node file to write")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (int rc = 0; !pilcfd::cli::parse(app, argc, argv, rc)) return rc;
+  const std::map<std::string, std::pair<double, double>> value_range = {
+      {"refined", {8.0, 1000.0}}, {"extended", {1.0, 1e5}}, {"ground", {1.0, 1e4}}};
+  if (const auto [lo, hi] = value_range.at(kind); !(value >= lo && value <= hi)) {
+    std::fprintf(stderr, "pilcfd-grid: value: %g is outside [%g, %g] for %s\n", value, lo, hi, kind.c_str());
+    return pilcfd::cli::k_bad_input;
+  }
   spec.kind = kinds.at(kind);
   spec.value = value;
   try {

@@ -1,7 +1,5 @@
 #include "io/checkpoint.hpp"
 
-#include <mpi.h>
-
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/collective.hpp"
 #include "pilcfd/common/files.hpp"
 
 namespace pilcfd::cfd {
@@ -25,20 +24,39 @@ struct Header {
   unsigned velocity_bytes;    // 4: float velocity, 8: double (the pressure is double)
 };
 
-void barrier() {
-  int init = 0;
-  MPI_Initialized(&init);
-  if (init) MPI_Barrier(MPI_COMM_WORLD);
-}
-
 std::string rank_file(int rank, long long step) {
   return "rank" + std::to_string(rank) + ".step" + std::to_string(step) + ".bin";
+}
+
+// Collective: rank 0 writes the manifest naming step h.step's set into
+// place, then removes the set the manifest named before.
+void write_manifest(BlockComm& comm, const std::filesystem::path& dir, const Header& h) {
+  collectively(comm, [&] {
+    if (h.rank != 0) return;
+    // Previous set, to delete once the new manifest is in place.
+    long long old_step = -1;
+    {
+      std::ifstream m(dir / "manifest");
+      std::string key;
+      while (m >> key) {
+        if (key == "step") m >> old_step;
+        else { std::string v; m >> v; }
+      }
+    }
+    files::write_atomically(dir / "manifest", [&](std::ostream& m) {
+      m << "format pilcfd-cfd-checkpoint\nversion " << kCheckpointVersion << "\nranks " << h.ranks << "\nstep "
+        << h.step << "\ntime_s " << std::hexfloat << h.time_s << std::defaultfloat << "\ncells " << h.global_n[0] << "x"
+        << h.global_n[1] << "x" << h.global_n[2] << "\n";
+    });
+    if (old_step >= 0 && old_step != h.step)
+      for (int r = 0; r < h.ranks; ++r) std::filesystem::remove(dir / rank_file(r, old_step));
+  });
 }
 
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& dir, const FlowSolver& s) {
-  std::filesystem::create_directories(dir);
+  collectively(s.comm(), [&] { std::filesystem::create_directories(dir); });
   const Block& b = s.block();
   Header h{};
   std::memcpy(h.magic, "PILCFDCK", 8);
@@ -61,28 +79,19 @@ void write_checkpoint(const std::filesystem::path& dir, const FlowSolver& s) {
                                  {s.velocity(1).data(), s.velocity(1).size() * sizeof(FlowSolver::Real)},
                                  {s.velocity(2).data(), s.velocity(2).size() * sizeof(FlowSolver::Real)},
                                  {s.pressure().data(), s.pressure().size() * sizeof(double)}};
-  files::write_bytes_atomically(dir / rank_file(h.rank, h.step), pieces, std::size(pieces));
-  barrier();
-  if (h.rank == 0) {
-    // Previous set, to delete once the new manifest is in place.
-    long long old_step = -1;
-    {
-      std::ifstream m(dir / "manifest");
-      std::string key;
-      while (m >> key) {
-        if (key == "step") m >> old_step;
-        else { std::string v; m >> v; }
-      }
-    }
-    files::write_atomically(dir / "manifest", [&](std::ostream& m) {
-      m << "format pilcfd-cfd-checkpoint\nversion " << kCheckpointVersion << "\nranks " << h.ranks << "\nstep "
-        << h.step << "\ntime_s " << std::hexfloat << h.time_s << std::defaultfloat << "\ncells " << h.global_n[0] << "x"
-        << h.global_n[1] << "x" << h.global_n[2] << "\n";
-    });
-    if (old_step >= 0 && old_step != h.step)
-      for (int r = 0; r < h.ranks; ++r) std::filesystem::remove(dir / rank_file(r, old_step));
+  // Every rank's file is in place before the manifest names the set (each
+  // agreement is also the barrier); a set that fails part way is removed,
+  // and the previous manifest still names the previous set.
+  const auto mine = dir / rank_file(h.rank, h.step);
+  const bool replaces = std::filesystem::exists(mine);  // a set of this step already there stays
+  try {
+    collectively(s.comm(), [&] { files::write_bytes_atomically(mine, pieces, std::size(pieces)); });
+    write_manifest(s.comm(), dir, h);
+  } catch (const OutputError&) {
+    std::error_code ec;
+    if (!replaces) std::filesystem::remove(mine, ec);
+    throw;
   }
-  barrier();
 }
 
 void read_checkpoint(const std::filesystem::path& dir, FlowSolver& s) {

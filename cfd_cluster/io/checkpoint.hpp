@@ -5,8 +5,10 @@
 // manifest naming the newest complete set. Writing is atomic: each rank
 // writes its file into place (pilcfd::files: a temporary, synced to disk,
 // renamed); after a barrier rank 0 writes the manifest the same way. A crash
-// at any point leaves the previous manifest and its files intact. Restart refuses a
-// different format version, rank count or grid.
+// at any point leaves the previous manifest and its files intact; a write
+// that fails on any rank removes the new set's files and throws OutputError
+// on every rank (io/collective.hpp). Restart refuses a different format
+// version, rank count or grid.
 
 #include <filesystem>
 

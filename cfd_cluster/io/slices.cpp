@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <ostream>
 
+#include "io/collective.hpp"
 #include "pilcfd/common/files.hpp"
 
 namespace pilcfd::cfd {
@@ -44,24 +45,26 @@ void write_slice(const std::filesystem::path& file, const FlowSolver& s, const S
       }
   }
   s.comm().sum_in_place(buf);
-  if (s.comm().rank() != 0) return;
-  std::filesystem::create_directories(file.parent_path());
-  files::write_atomically(file, [&](std::ostream& o) {
-    const char* names = "xyz";
-    o << "# pilcfd-slice v1 normal=" << names[d] << " at_m=" << sl.at_m << " layer=" << layer << " time_s=" << s.time_s()
-      << " step=" << s.step_count() << "\n# blocks: speed_mps u_mps v_mps w_mps, each n2 rows of n1 values; NaN = solid\n";
-    o << names[d1] << " " << names[d2] << " " << n1 << " " << n2 << "\n" << std::setprecision(9);
-    auto centres = [&](int a) {
-      const auto& g = gf[static_cast<std::size_t>(a)];
-      for (std::size_t i = 0; i + 1 < g.size(); ++i) o << 0.5 * (g[i] + g[i + 1]) << (i + 2 < g.size() ? " " : "\n");
-    };
-    centres(d1);
-    centres(d2);
-    o << std::setprecision(6);
-    for (int blk = 0; blk < 4; ++blk)
-      for (int r = 0; r < n2; ++r)
-        for (int c = 0; c < n1; ++c)
-          o << buf[static_cast<std::size_t>(blk * n1 * n2 + r * n1 + c)] << (c + 1 < n1 ? " " : "\n");
+  collectively(s.comm(), [&] {
+    if (s.comm().rank() != 0) return;
+    std::filesystem::create_directories(file.parent_path());
+    files::write_atomically(file, [&](std::ostream& o) {
+      const char* names = "xyz";
+      o << "# pilcfd-slice v1 normal=" << names[d] << " at_m=" << sl.at_m << " layer=" << layer << " time_s=" << s.time_s()
+        << " step=" << s.step_count() << "\n# blocks: speed_mps u_mps v_mps w_mps, each n2 rows of n1 values; NaN = solid\n";
+      o << names[d1] << " " << names[d2] << " " << n1 << " " << n2 << "\n" << std::setprecision(9);
+      auto centres = [&](int a) {
+        const auto& g = gf[static_cast<std::size_t>(a)];
+        for (std::size_t i = 0; i + 1 < g.size(); ++i) o << 0.5 * (g[i] + g[i + 1]) << (i + 2 < g.size() ? " " : "\n");
+      };
+      centres(d1);
+      centres(d2);
+      o << std::setprecision(6);
+      for (int blk = 0; blk < 4; ++blk)
+        for (int r = 0; r < n2; ++r)
+          for (int c = 0; c < n1; ++c)
+            o << buf[static_cast<std::size_t>(blk * n1 * n2 + r * n1 + c)] << (c + 1 < n1 ? " " : "\n");
+    });
   });
 }
 

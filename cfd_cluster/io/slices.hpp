@@ -12,7 +12,8 @@
 
 namespace pilcfd::cfd {
 
-// Collective; rank 0 writes `file`.
+// Collective; rank 0 writes `file`. A failed write throws OutputError on
+// every rank (io/collective.hpp).
 void write_slice(const std::filesystem::path& file, const FlowSolver& solver, const SliceSpec& slice);
 
 }  // namespace pilcfd::cfd

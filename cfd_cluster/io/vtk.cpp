@@ -2,8 +2,11 @@
 
 #include <cmath>
 #include <cstdint>
-#include <fstream>
+#include <ostream>
 #include <vector>
+
+#include "io/collective.hpp"
+#include "pilcfd/common/files.hpp"
 
 namespace pilcfd::cfd {
 namespace {
@@ -20,7 +23,7 @@ void append(std::vector<char>& blob, const std::vector<T>& v) {
 }  // namespace
 
 void write_vtk(const std::filesystem::path& dir, const std::string& name, const FlowSolver& s) {
-  std::filesystem::create_directories(dir);
+  collectively(s.comm(), [&] { std::filesystem::create_directories(dir); });
   const Block& b = s.block();
   const auto& ax = b.axis;
   const int nx = b.nx(), ny = b.ny(), nz = b.nz();
@@ -63,23 +66,24 @@ void write_vtk(const std::filesystem::path& dir, const std::string& name, const 
                             std::to_string(ax[2].global_n);
   const int rank = s.comm().rank();
   const std::string piece = name + "_r" + std::to_string(rank) + ".vtr";
-  {
-    std::ofstream f(dir / piece, std::ios::binary);
-    f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n<RectilinearGrid WholeExtent=\"" << ext << "\">\n<Piece Extent=\"" << ext
-      << "\">\n<CellData Vectors=\"velocity_mps\" Scalars=\"pressure_Pa\">\n"
-      << "<DataArray type=\"Float64\" Name=\"velocity_mps\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << offs[0] << "\"/>\n"
-      << "<DataArray type=\"Float64\" Name=\"pressure_Pa\" format=\"appended\" offset=\"" << offs[1] << "\"/>\n"
-      << "<DataArray type=\"Float64\" Name=\"vorticity_magnitude_per_s\" format=\"appended\" offset=\"" << offs[2] << "\"/>\n"
-      << "<DataArray type=\"UInt8\" Name=\"solid\" format=\"appended\" offset=\"" << offs[3] << "\"/>\n"
-      << "</CellData>\n<Coordinates>\n"
-      << "<DataArray type=\"Float64\" Name=\"x_m\" format=\"appended\" offset=\"" << offs[4] << "\"/>\n"
-      << "<DataArray type=\"Float64\" Name=\"y_m\" format=\"appended\" offset=\"" << offs[5] << "\"/>\n"
-      << "<DataArray type=\"Float64\" Name=\"z_m\" format=\"appended\" offset=\"" << offs[6] << "\"/>\n"
-      << "</Coordinates>\n</Piece>\n</RectilinearGrid>\n<AppendedData encoding=\"raw\">\n_";
-    f.write(blob.data(), static_cast<std::streamsize>(blob.size()));
-    f << "\n</AppendedData>\n</VTKFile>\n";
-  }
+  collectively(s.comm(), [&] {
+    files::write_atomically(dir / piece, [&](std::ostream& f) {
+      f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+           "header_type=\"UInt64\">\n<RectilinearGrid WholeExtent=\"" << ext << "\">\n<Piece Extent=\"" << ext
+        << "\">\n<CellData Vectors=\"velocity_mps\" Scalars=\"pressure_Pa\">\n"
+        << "<DataArray type=\"Float64\" Name=\"velocity_mps\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << offs[0] << "\"/>\n"
+        << "<DataArray type=\"Float64\" Name=\"pressure_Pa\" format=\"appended\" offset=\"" << offs[1] << "\"/>\n"
+        << "<DataArray type=\"Float64\" Name=\"vorticity_magnitude_per_s\" format=\"appended\" offset=\"" << offs[2] << "\"/>\n"
+        << "<DataArray type=\"UInt8\" Name=\"solid\" format=\"appended\" offset=\"" << offs[3] << "\"/>\n"
+        << "</CellData>\n<Coordinates>\n"
+        << "<DataArray type=\"Float64\" Name=\"x_m\" format=\"appended\" offset=\"" << offs[4] << "\"/>\n"
+        << "<DataArray type=\"Float64\" Name=\"y_m\" format=\"appended\" offset=\"" << offs[5] << "\"/>\n"
+        << "<DataArray type=\"Float64\" Name=\"z_m\" format=\"appended\" offset=\"" << offs[6] << "\"/>\n"
+        << "</Coordinates>\n</Piece>\n</RectilinearGrid>\n<AppendedData encoding=\"raw\">\n_";
+      f.write(blob.data(), static_cast<std::streamsize>(blob.size()));
+      f << "\n</AppendedData>\n</VTKFile>\n";
+    });
+  });
   // Extents of every piece for the index.
   std::vector<double> all(static_cast<std::size_t>(6 * s.comm().size()), 0.0);
   for (int d = 0; d < 3; ++d) {
@@ -87,23 +91,26 @@ void write_vtk(const std::filesystem::path& dir, const std::string& name, const 
     all[static_cast<std::size_t>(6 * rank + 2 * d + 1)] = o[d] + ax[static_cast<std::size_t>(d)].n;
   }
   s.comm().sum_in_place(all);
-  if (rank == 0) {
-    std::ofstream f(dir / (name + ".pvtr"));
-    f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PRectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n<PRectilinearGrid WholeExtent=\"" << whole << "\" GhostLevel=\"0\">\n"
-      << "<PCellData Vectors=\"velocity_mps\" Scalars=\"pressure_Pa\">\n"
-      << "<PDataArray type=\"Float64\" Name=\"velocity_mps\" NumberOfComponents=\"3\"/>\n"
-      << "<PDataArray type=\"Float64\" Name=\"pressure_Pa\"/>\n<PDataArray type=\"Float64\" Name=\"vorticity_magnitude_per_s\"/>\n"
-      << "<PDataArray type=\"UInt8\" Name=\"solid\"/>\n</PCellData>\n<PCoordinates>\n"
-      << "<PDataArray type=\"Float64\" Name=\"x_m\"/>\n<PDataArray type=\"Float64\" Name=\"y_m\"/>\n<PDataArray type=\"Float64\" Name=\"z_m\"/>\n"
-      << "</PCoordinates>\n";
-    for (int r = 0; r < s.comm().size(); ++r) {
-      f << "<Piece Extent=\"";
-      for (int q = 0; q < 6; ++q) f << static_cast<long long>(all[static_cast<std::size_t>(6 * r + q)]) << (q < 5 ? " " : "");
-      f << "\" Source=\"" << name << "_r" << r << ".vtr\"/>\n";
-    }
-    f << "</PRectilinearGrid>\n</VTKFile>\n";
-  }
+  // The index last: once it is in place every piece it names is.
+  collectively(s.comm(), [&] {
+    if (rank != 0) return;
+    files::write_atomically(dir / (name + ".pvtr"), [&](std::ostream& f) {
+      f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PRectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+           "header_type=\"UInt64\">\n<PRectilinearGrid WholeExtent=\"" << whole << "\" GhostLevel=\"0\">\n"
+        << "<PCellData Vectors=\"velocity_mps\" Scalars=\"pressure_Pa\">\n"
+        << "<PDataArray type=\"Float64\" Name=\"velocity_mps\" NumberOfComponents=\"3\"/>\n"
+        << "<PDataArray type=\"Float64\" Name=\"pressure_Pa\"/>\n<PDataArray type=\"Float64\" Name=\"vorticity_magnitude_per_s\"/>\n"
+        << "<PDataArray type=\"UInt8\" Name=\"solid\"/>\n</PCellData>\n<PCoordinates>\n"
+        << "<PDataArray type=\"Float64\" Name=\"x_m\"/>\n<PDataArray type=\"Float64\" Name=\"y_m\"/>\n<PDataArray type=\"Float64\" Name=\"z_m\"/>\n"
+        << "</PCoordinates>\n";
+      for (int r = 0; r < s.comm().size(); ++r) {
+        f << "<Piece Extent=\"";
+        for (int q = 0; q < 6; ++q) f << static_cast<long long>(all[static_cast<std::size_t>(6 * r + q)]) << (q < 5 ? " " : "");
+        f << "\" Source=\"" << name << "_r" << r << ".vtr\"/>\n";
+      }
+      f << "</PRectilinearGrid>\n</VTKFile>\n";
+    });
+  });
 }
 
 }  // namespace pilcfd::cfd

@@ -3,6 +3,8 @@
 // per rank and a .pvtr index written by rank 0. Cell data: velocity (m/s,
 // face values averaged to the centre), pressure (Pa), vorticity magnitude
 // (1/s, central differences of the centred velocity), solid mask (0 fluid).
+// Every file is written into place (pilcfd::files), the index after every
+// piece; a failed write throws OutputError on every rank (io/collective.hpp).
 
 #include <filesystem>
 #include <string>

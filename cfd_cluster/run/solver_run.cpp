@@ -23,7 +23,7 @@ SolverRun::SolverRun(CaseConfig cfg, MPI_Comm world, RunOptions opt)
   m_sources = cfd::prescribed_sources(m_cfg);
   set_initial_flow(m_cfg, *m_solver);
   if (m_opt.write_outputs && m_cfg.output.airwake.enabled)
-    m_airwake = std::make_unique<AirwakeWriter>(m_out / "airwake.h5", m_cfg.output.airwake, m_comm->rank());
+    m_airwake = std::make_unique<AirwakeWriter>(m_out / "airwake.h5", m_cfg.output.airwake, *m_comm);
   m_timer->reset();
 }
 
@@ -60,31 +60,38 @@ AdvanceReport SolverRun::advance(const DepositPlan& plan, double advance_s) {
     throw std::invalid_argument("advance of " + std::to_string(advance_s) + " s is not a whole number of time steps of " +
                                 std::to_string(m_cfg.dt_s) + " s");
   AdvanceReport rep;
-  for (long long q = 0; q < steps; ++q) {
-    m_statistics.begin_step(*m_timer);
-    MPI_Barrier(m_comm->cart());
-    const auto s0 = std::chrono::steady_clock::now();
-    // 1. sources: held through the exchange (the force field stays
-    //    deposited over its steps).
-    if (q == 0) {
-      ScopedPhase phase(m_timer.get(), Phase::sources);
-      m_solver->clear_forces();
-      apply_deposit(plan, *m_solver);
+  // A step that throws (a refused CFL, the Poisson failure limit, an output
+  // that could not be written) ends the run: finish() then writes nothing.
+  try {
+    for (long long q = 0; q < steps; ++q) {
+      m_statistics.begin_step(*m_timer);
+      MPI_Barrier(m_comm->cart());
+      const auto s0 = std::chrono::steady_clock::now();
+      // 1. sources: held through the exchange (the force field stays
+      //    deposited over its steps).
+      if (q == 0) {
+        ScopedPhase phase(m_timer.get(), Phase::sources);
+        m_solver->clear_forces();
+        apply_deposit(plan, *m_solver);
+      }
+      // 2-3. convection and projection.
+      const long long substeps_before = m_statistics.substeps(), cycles_before = m_statistics.poisson_cycles();
+      time_step();
+      rep.substeps += static_cast<int>(m_statistics.substeps() - substeps_before);
+      rep.poisson_cycles += static_cast<int>(m_statistics.poisson_cycles() - cycles_before);
+      // 4. sampling.
+      m_diagnostics.sample(*m_solver, m_timer.get());
+      // 5. output.
+      output(false);
+      const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+      const double wmax = m_comm->max(w);
+      m_statistics.end_step(w, wmax);
+      rep.wall_s += wmax;
+      ++rep.steps;
     }
-    // 2-3. convection and projection.
-    const long long substeps_before = m_statistics.substeps(), cycles_before = m_statistics.poisson_cycles();
-    time_step();
-    rep.substeps += static_cast<int>(m_statistics.substeps() - substeps_before);
-    rep.poisson_cycles += static_cast<int>(m_statistics.poisson_cycles() - cycles_before);
-    // 4. sampling.
-    m_diagnostics.sample(*m_solver, m_timer.get());
-    // 5. output.
-    output(false);
-    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-    const double wmax = m_comm->max(w);
-    m_statistics.end_step(w, wmax);
-    rep.wall_s += wmax;
-    ++rep.steps;
+  } catch (...) {
+    m_failed = true;
+    throw;
   }
   return rep;
 }
@@ -130,8 +137,18 @@ void SolverRun::poisson_failed(const StepReport& r) {
 void SolverRun::finish() {
   if (m_finished) return;
   m_finished = true;
-  if (m_statistics.steps() > 0) output(true);
-  if (m_airwake) m_airwake->close();
+  if (m_failed) {
+    // A failed run's database would pass for a complete one.
+    if (m_airwake) m_airwake->discard();
+    return;
+  }
+  try {
+    if (m_statistics.steps() > 0) output(true);
+    if (m_airwake) m_airwake->close();
+  } catch (...) {
+    m_failed = true;
+    throw;
+  }
 }
 
 nlohmann::json SolverRun::run() {

@@ -24,7 +24,9 @@
 //                  a pressure solve above its tolerance is reported
 //   4. sampling    the run's own diagnostics (disk plane, wake probes,
 //                  probe lines)
-//   5. output      slices, VTK, airwake frames, checkpoint
+//   5. output      slices, VTK, airwake frames, checkpoint (a file that
+//                  cannot be written stops the run on every rank:
+//                  io/collective.hpp)
 // Sources come first because the step integrates their force; sampling
 // follows the step so the flight model gets the velocity at t_k+1; output
 // last so files show the sampled state.
@@ -80,8 +82,13 @@ class SolverRun {
   // what falls on its faces; the coupled run plans on its search thread).
   AdvanceReport advance(const DepositPlan& plan, double advance_s);
   // Collective: writes the outputs due at the end of the run (the last
-  // step's slices, VTK, checkpoint) and closes the airwake file.
+  // step's slices, VTK, checkpoint) and writes the airwake database into
+  // place. After a failed advance() it writes nothing and discards the
+  // database. Throws OutputError (io/collective.hpp) on every rank when an
+  // output cannot be written.
   void finish();
+  // True once advance() or finish() has thrown.
+  bool failed() const { return m_failed; }
   // Collective: the figures of the run so far (the keys of docs/cfd.md,
   // 'Result JSON').
   nlohmann::json report() const;
@@ -129,6 +136,7 @@ class SolverRun {
   RunDiagnostics m_diagnostics;
   RunStatistics m_statistics;
   bool m_finished = false;
+  bool m_failed = false;
 };
 
 }  // namespace pilcfd::cfd
