@@ -144,8 +144,10 @@ bool slice_complete(const fs::path& file) {
 class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
-    m_dir = fs::temp_directory_path() / ("pilcfd_cfd_outputs_" + std::to_string(getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    for (char& c : name)
+      if (c == '/') c = '_';  // a parameterised test's name
+    m_dir = fs::temp_directory_path() / ("pilcfd_cfd_outputs_" + std::to_string(getpid()) + "_" + name);
     fs::remove_all(m_dir);
     fs::create_directories(m_dir);
   }
