@@ -3,7 +3,7 @@
 # starts anything, so it links the scenario reader and the CFD case reader
 # (pilcfd_cfd_config: no MPI, hypre or HDF5; the one-way database is opened
 # by pilcfd-sim itself).
-add_executable(pilcfd main.cpp children.cpp sweep.cpp)
+add_executable(pilcfd main.cpp children.cpp stopping.cpp sweep.cpp)
 target_link_libraries(pilcfd PRIVATE pilcfd::scenario pilcfd::cfd_config pilcfd::common CLI11::CLI11
   nlohmann_json::nlohmann_json pilcfd_warnings)
 target_compile_definitions(pilcfd PRIVATE

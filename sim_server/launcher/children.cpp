@@ -8,7 +8,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -49,7 +52,7 @@ Child::Child(std::string name, std::vector<std::string> argv, const std::filesys
   close(fds[1]);
   m_fd = fds[0];
   m_started = std::chrono::steady_clock::now();
-  m_log << "# " << m_name << ":";
+  m_log << "# " << m_name << " (pid " << m_pid << "):";
   for (const auto& a : argv) m_log << " " << a;
   m_log << "\n";
   m_log.flush();
@@ -112,6 +115,27 @@ std::string Child::status_text() const {
 
 void Child::signal_group(int sig) const {
   if (m_pid > 0 && !m_ended) kill(-m_pid, sig);
+}
+
+std::vector<pid_t> Child::stopped_members() const {
+  std::vector<pid_t> out;
+  if (m_ended || m_pid <= 0) return out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    // "pid (comm) state ppid pgrp ...": comm may hold spaces and parentheses.
+    const auto close_paren = stat.rfind(')');
+    if (close_paren == std::string::npos) continue;
+    char state = 0;
+    long ppid = 0, pgrp = 0;
+    if (std::sscanf(stat.c_str() + close_paren + 1, " %c %ld %ld", &state, &ppid, &pgrp) != 3) continue;
+    if (pgrp == m_pid && (state == 'T' || state == 't')) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
 }
 
 void pump_all(std::vector<Child*> children, std::chrono::milliseconds timeout) {

@@ -45,6 +45,9 @@ class Child {
   double cpu_s() const { return m_cpu_s; }
   // Sends `sig` to the child's process group.
   void signal_group(int sig) const;
+  // The members of the child's process group that are stopped (state T or
+  // t in /proc: SIGSTOP, a debugger); empty once ended.
+  std::vector<pid_t> stopped_members() const;
   std::chrono::steady_clock::time_point started() const { return m_started; }
 
  private:

@@ -1,14 +1,16 @@
 // pilcfd: one command for the local topology of a scenario (docs/launcher.md).
 //
-//   pilcfd run SCENARIO [--out DIR] [--ranks N] [--pace P] [--monitor] [--no-plots] [--cfd-command CMD]
+//   pilcfd run SCENARIO [--out DIR] [--overwrite] [--ranks N] [--pace P] [--monitor] [--no-plots] [--cfd-command CMD]
 //
 // The steps of `pilcfd run` (run_command):
 //   1 checks: the whole scenario before anything starts: the flight half
 //     and the run's choices (the check pilcfd-sim run makes,
 //     scenario::apply_run_choices), the CFD half of a coupled scenario
-//     (cfd::load_case), what this build can start;
+//     (cfd::load_case), what this build can start; then the run folder:
+//     new or empty, or cleared with --overwrite (files::prepare_run_folder);
 //   2 stop signals: Ctrl-C / SIGTERM from here on stop the run, not the
-//     launcher;
+//     launcher (stopping.hpp: a second one, or a SIGTERM, kills every child
+//     after its grace);
 //   3 a one-way scenario's airwake database, when it is missing: made by
 //     running its airwake_case with pilcfd-cfd-solver (make_airwake);
 //   4 the run(s): one scenario (run_one), or a power sweep's OGE reference
@@ -18,11 +20,16 @@
 //     -np N pilcfd-cfd-solver`, or --cfd-command);
 //   2 with --monitor, pilcfd-monitor, before the sim so that it sees the
 //     flight from its first state;
-//   3 the flight model (pilcfd-sim run);
-//   4 waiting for the flight to end or for a stop signal; every child is
-//     stopped and reaped in every case, also when one of them dies;
-//   5 the run folder's summary.json: the sim's, with every process's CPU
-//     seconds and the CFD's figures merged in.
+//   3 the flight model (pilcfd-sim run) into sim/, a folder of its own that
+//     is new and empty when it starts (pilcfd-sim refuses any other);
+//   4 waiting for the flight to end or for a stop signal; a CFD side that
+//     ends before the flight stops the run at once; every child is stopped
+//     and reaped in every case, also when one of them dies or is stalled;
+//   5 the sim's outputs moved up from sim/ into the run folder, and last
+//     the run folder's summary.json: the sim's, with every process's CPU
+//     seconds and the CFD's figures merged in, and `passed` true only when
+//     the run's exit status is 0; written into place atomically, or (a full
+//     disk) not at all, with a message on stderr.
 // The run folder also holds the sim's timeseries.csv and plots, the CFD's
 // log, cfd_bridge.json and slices under cfd/, monitor.json, and one log per
 // process.
@@ -41,20 +48,25 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "children.hpp"
 #include "config/case_config.hpp"
 #include "pace.hpp"
+#include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/files.hpp"
 #include "pilcfd/common/process.hpp"
+#include "pilcfd/common/run_folder.hpp"
 #include "scenario.hpp"
+#include "stopping.hpp"
 #include "sweep.hpp"
 
 namespace fs = std::filesystem;
@@ -85,9 +97,16 @@ const std::vector<std::string> k_mpi_env = {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_AL
 // later SIGKILL.
 constexpr double k_shutdown_grace_s = 20.0;
 
+// The exit statuses of `pilcfd run` (docs/launcher.md, "Exit statuses");
+// 1, 4 and 5 are the sim's own, passed on.
+constexpr int k_status_passed = 0;
+constexpr int k_status_no_summary = 3;  // the run folder could not be written (a full disk): no summary.json
+constexpr int k_status_cfd_failed = 6;
+
 struct Options {
   std::string scenario;
   std::string out;
+  bool overwrite = false;
   std::optional<int> ranks;
   std::optional<std::string> pace;
   bool monitor = false;
@@ -104,8 +123,6 @@ json read_json(const fs::path& p) {
     return json();
   }
 }
-
-void write_json(const fs::path& p, const json& j) { files::write_text_atomically(p, j.dump(2) + "\n"); }
 
 std::vector<std::string> split_words(const std::string& s) {
   std::istringstream is(s);
@@ -140,7 +157,12 @@ Plan check_run(const Options& opt) {
   for (const scenario::Scenario* s : flown) {
     if (s != nullptr && s->coupling.mode == scenario::CouplingMode::full) cfd::load_case(s->file);
   }
-  p.pace = scenario::parse_pace(opt.pace ? *opt.pace : p.sc.coupling.pace);
+  try {
+    p.pace = scenario::parse_pace(opt.pace ? *opt.pace : p.sc.coupling.pace);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error((opt.pace ? std::string("--pace: ") : p.flight_file.string() + ": coupling.pace: ") +
+                             e.what());
+  }
   p.ranks = opt.ranks ? *opt.ranks : p.sc.coupling.ranks;
   // The run's choices, as pilcfd-sim will check them: each height of a
   // sweep, or the scenario as it is.
@@ -159,20 +181,53 @@ Plan check_run(const Options& opt) {
       throw std::runtime_error("this build has no pilcfd-cfd-bridge: a coupled run needs --cfd-command");
     }
   }
+  if (p.sc.coupling.mode == scenario::CouplingMode::oneway && p.sc.coupling.airwake.missing) {
+    const scenario::AirwakeSettings& a = p.sc.coupling.airwake;
+    if (!cfd::load_case(a.make_case).output.airwake.enabled) {
+      throw std::runtime_error(a.make_case.string() + ": has no [cfd.output.airwake]; it cannot make " +
+                               a.file.string() + " (coupling.airwake_case of " + p.sc.file.string() + ")");
+    }
+  }
   if (opt.monitor && k_monitor_exe == nullptr) {
     throw std::runtime_error("this build has no pilcfd-monitor: --monitor is not available");
   }
   p.name = p.sweep ? p.sweep->name : p.sc.name;
   p.dir = opt.out.empty() ? fs::path("runs") / p.name : fs::path(opt.out);
+  // Last of the checks, so that a refused scenario leaves no folder: a new
+  // or empty run folder, or one cleared with --overwrite.
+  files::prepare_run_folder(p.dir, opt.overwrite);
   return p;
 }
 
 // One run of one scenario into `dir`.
 struct RunResult {
-  int sim_status = -1;
-  int cfd_status = 0;
+  int status = 0;       // the run's exit status (docs/launcher.md, "Exit statuses")
+  int stop_signal = 0;  // the stop signal that ended it (0: none)
   json summary;
 };
+
+// summary.json, written last and into place; on a failed write (a full
+// disk) no file is left under its name and stderr says so. False then.
+bool write_summary(const fs::path& file, const json& j) {
+  try {
+    files::write_text_atomically(file, j.dump(2) + "\n");
+    return true;
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove(file, ec);
+    std::cerr << "pilcfd: " << e.what() << "; the run folder " << file.parent_path().string()
+              << " has no summary.json\n";
+    return false;
+  }
+}
+
+// A summary for a run that has none of its own: it names the failure.
+json failure_summary(const std::string& name, const fs::path& file, int status, const std::string& failure) {
+  return {{"scenario", {{"name", name}, {"file", file.string()}}},
+          {"passed", false},
+          {"exit_status", status},
+          {"failure", failure}};
+}
 
 // Step 1 of a run: the CFD side of a coupled scenario, its log in cfd/.
 std::unique_ptr<Child> start_cfd(const fs::path& scenario_file, const fs::path& dir, int ranks, const Options& opt) {
@@ -198,39 +253,43 @@ std::unique_ptr<Child> start_monitor(const fs::path& dir) {
       dir / "monitor.log", std::nullopt);
 }
 
-// Step 3 of a run: the flight model.
-std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& dir, const scenario::Pace& pace,
-                                 const Options& opt, const std::vector<std::string>& sim_extra_args) {
+// Step 3 of a run: the flight model, into `sim_dir` (new, so empty).
+std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& dir, const fs::path& sim_dir,
+                                 const scenario::Pace& pace, const Options& opt,
+                                 const std::vector<std::string>& sim_extra_args) {
   std::vector<std::string> cmd = {PILCFD_SIM_EXE, "run", scenario_file.string(), "--pace", pace.text, "--out",
-                                  dir.string()};
+                                  sim_dir.string()};
   if (opt.plots) cmd.push_back("--plots");
   for (const auto& a : sim_extra_args) cmd.push_back(a);
   return std::make_unique<Child>("sim", cmd, dir / "sim.log", std::string("  [sim] "));
 }
 
-// Step 4 of a run: waits for the flight to end (or a stop signal, passed
-// on to the sim); the CFD bridge ends on the sim's CMD_STOP, the monitor on
-// PHASE_ENDED; whoever is left after the grace period is stopped: SIGTERM,
-// then SIGKILL.
-void wait_for_the_flight(Child& sim, Child* cfd, Child* monitor) {
+// Step 4 of a run: waits for the flight to end. A stop signal is acted on
+// as stopping.hpp says; a CFD side that ends while the flight goes on stops
+// the run at once (the flight is no longer the coupled run it was meant to
+// be). Once the sim has ended, the CFD bridge ends on the sim's CMD_STOP,
+// the monitor on PHASE_ENDED; whoever is left after the grace period is
+// stopped: SIGTERM, then SIGKILL. Returns what ended the CFD early ("" if
+// nothing did).
+std::string wait_for_the_flight(Child& sim, Child* cfd, Child* monitor, Stopping& stop, StallWatch& stalls) {
   const std::vector<Child*> all = {cfd, &sim, monitor};
-  bool forwarded = false;
-  bool cfd_reported = false;
+  std::string cfd_early;
   std::optional<std::chrono::steady_clock::time_point> stop_at;
   for (;;) {
     pump_all(all, 200ms);
-    if (process::stop_requested() && !forwarded) {
-      std::cerr << "pilcfd: signal " << process::stop_signal() << ": stopping the run\n";
-      sim.signal_group(SIGTERM);
-      forwarded = true;
-    }
-    if (cfd != nullptr && cfd->ended() && cfd->status() != 0 && !cfd_reported && !sim.ended()) {
-      std::cerr << "pilcfd: the CFD side failed (" << cfd->status_text()
-                << "); the flight model falls back to its own inflow after its timeout\n";
-      cfd_reported = true;
+    stop.poll();
+    stalls.poll();
+    if (cfd != nullptr && cfd->ended() && !sim.ended() && cfd_early.empty()) {
+      const double after_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - cfd->started()).count();
+      std::ostringstream why;
+      why << "the CFD side ended (" << cfd->status_text() << ") " << std::fixed << std::setprecision(1) << after_s
+          << " s after it started, before the flight ended (see cfd/cfd.log)";
+      cfd_early = why.str();
+      stop.order(cfd_early);
     }
     const bool others_running = (cfd != nullptr && !cfd->ended()) || (monitor != nullptr && !monitor->ended());
-    if (sim.ended() && !others_running) return;
+    if (sim.ended() && !others_running) return cfd_early;
     if (sim.ended() && !stop_at) stop_at = std::chrono::steady_clock::now();
     if (stop_at) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - *stop_at).count();
@@ -244,12 +303,69 @@ void wait_for_the_flight(Child& sim, Child* cfd, Child* monitor) {
   }
 }
 
-// Step 5 of a run: the sim's summary.json (or one saying it has none) with
-// the CFD bridge's figures and every process's CPU seconds merged in.
-json merged_summary(const fs::path& scenario_file, const scenario::Scenario& sc, const fs::path& dir, const Child& sim,
-                    const Child* cfd, const Child* monitor) {
-  json summary = read_json(dir / "summary.json");
-  if (summary.is_null()) {
+// Every string of `j` that names a path under `from` renamed to `to`
+// (the sim's summary names its own files, which step 5 moves up).
+void move_paths(json& j, const std::string& from, const std::string& to) {
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s.rfind(from, 0) == 0) j = to + s.substr(from.size());
+  } else if (j.is_structured()) {
+    for (auto& v : j) move_paths(v, from, to);
+  }
+}
+
+// Step 5 of a run, first half: the sim's outputs (timeseries, plots) moved
+// from its own folder up into the run folder (a rename: no copy, no space
+// needed), and its summary.json read (null: none, or not valid JSON).
+json collect_sim_folder(const fs::path& sim_dir, const fs::path& dir, std::vector<std::string>& problems) {
+  std::error_code ec;
+  if (!fs::is_directory(sim_dir, ec)) return json();
+  json summary = read_json(sim_dir / "summary.json");
+  for (const auto& e : fs::directory_iterator(sim_dir, ec)) {
+    if (e.path().filename() == "summary.json") continue;
+    const fs::path to = dir / e.path().filename();
+    std::error_code mv;
+    if (fs::exists(to, mv)) {
+      problems.push_back(to.string() + " exists: the sim's " + e.path().string() + " is left where it is");
+      continue;
+    }
+    fs::rename(e.path(), to, mv);
+    if (mv) problems.push_back("cannot move " + e.path().string() + " to " + to.string() + ": " + mv.message());
+  }
+  fs::remove(sim_dir / "summary.json", ec);
+  fs::remove(sim_dir, ec);  // only when empty: what could not be moved stays
+  if (!summary.is_null()) move_paths(summary, (sim_dir / "").string(), (dir / "").string());
+  return summary;
+}
+
+// What the sim's own exit statuses mean (docs/scenarios.md).
+std::string sim_failure(int status) {
+  switch (status) {
+    case 1: return "a check failed";
+    case 2: return "pilcfd-sim refused its input or could not write its outputs";
+    case 4: return "stopped by a SimCommand";
+    case 5: return "plotting failed";
+    default: return "pilcfd-sim ended with exit status " + std::to_string(status);
+  }
+}
+
+// A figure the run could not measure is null, not 0: the CFD's mean disk
+// downwash when no free-flight step flew on the CFD (or the sim left no
+// summary), its real-time factor when the bridge left no summary.
+void null_missing_figures(json& summary) {
+  if (!summary.contains("mean_disk_downwash_mps")) summary["mean_disk_downwash_mps"] = nullptr;  // no sim summary
+  if (summary.contains("free_flight_fraction_on_cfd") && summary["free_flight_fraction_on_cfd"].is_number() &&
+      summary["free_flight_fraction_on_cfd"].get<double>() == 0.0) {
+    summary["mean_disk_downwash_mps"] = nullptr;
+  }
+}
+
+// Step 5 of a run, second half: the summary, with the CFD bridge's figures
+// and every process's CPU seconds merged in, `passed` and the run's exit
+// status. `sim_summary`: the sim's (null: it left none).
+json merged_summary(json summary, const fs::path& scenario_file, const scenario::Scenario& sc, const fs::path& dir,
+                    const Child& sim, const Child* cfd, const Child* monitor) {
+  if (summary.is_null() || !summary.is_object()) {
     summary = {{"scenario", {{"name", sc.name}, {"file", scenario_file.string()}}},
                {"passed", false},
                {"error", "pilcfd-sim ended (" + sim.status_text() + ") without a summary; see sim.log"}};
@@ -267,9 +383,11 @@ json merged_summary(const fs::path& scenario_file, const scenario::Scenario& sc,
       summary["cfd_bridge"] = bridge;
     } else {
       summary["cfd_bridge"] = "no cfd_bridge.json (the CFD side did not end cleanly; see cfd/cfd.log)";
+      summary["cfd_real_time_factor"] = nullptr;
     }
     launcher["cfd"] = {{"status", cfd->status_text()}, {"cpu_s_with_ranks", cfd->cpu_s()}};
     if (cfd->status() != 0) summary["cfd_failed"] = "the CFD side ended with " + cfd->status_text();
+    null_missing_figures(summary);
   }
   if (monitor != nullptr) {
     launcher["monitor"] = {{"status", monitor->status_text()}, {"cpu_s", monitor->cpu_s()}};
@@ -280,64 +398,98 @@ json merged_summary(const fs::path& scenario_file, const scenario::Scenario& sc,
   return summary;
 }
 
+// The run's exit status and, when it is not 0, what failed.
+std::pair<int, std::string> run_status(const Stopping& stop, const Child& sim, const Child* cfd,
+                                       const std::string& cfd_early, bool sim_summary) {
+  std::string killed = stop.killed() ? "; a process that did not end within its grace was killed" : "";
+  if (stop.signal() != 0) return {128 + stop.signal(), "stopped by " + signal_name(stop.signal()) + killed};
+  if (!cfd_early.empty()) return {k_status_cfd_failed, cfd_early + "; the run was stopped" + killed};
+  if (sim.status() != 0) return {sim.status(), sim_failure(sim.status()) + " (pilcfd-sim: " + sim.status_text() + ")"};
+  if (cfd != nullptr && cfd->status() != 0) {
+    return {k_status_cfd_failed, "the flight passed but the CFD side ended with " + cfd->status_text()};
+  }
+  if (!sim_summary) return {k_status_no_summary, "pilcfd-sim left no valid summary.json; see sim.log"};
+  return {k_status_passed, ""};
+}
+
 RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, const fs::path& dir,
                   const scenario::Pace& pace, int ranks, const Options& opt,
                   const std::vector<std::string>& sim_extra_args) {
   fs::create_directories(dir);
+  const fs::path sim_dir = dir / "sim";
   std::unique_ptr<Child> cfd;
   if (sc.coupling.mode == scenario::CouplingMode::full) cfd = start_cfd(scenario_file, dir, ranks, opt);  // 1
   std::unique_ptr<Child> monitor;
   if (opt.monitor) monitor = start_monitor(dir);                                                           // 2
-  const std::unique_ptr<Child> sim = start_sim(scenario_file, dir, pace, opt, sim_extra_args);              // 3
-  wait_for_the_flight(*sim, cfd.get(), monitor.get());                                                     // 4
-  RunResult r;                                                                                             // 5
-  r.sim_status = sim->status();
-  r.cfd_status = cfd ? cfd->status() : 0;
-  r.summary = merged_summary(scenario_file, sc, dir, *sim, cfd.get(), monitor.get());
-  write_json(dir / "summary.json", r.summary);
+  const std::unique_ptr<Child> sim = start_sim(scenario_file, dir, sim_dir, pace, opt, sim_extra_args);     // 3
+  Stopping stop({cfd.get(), sim.get(), monitor.get()}, sim.get());                                         // 4
+  StallWatch stalls({cfd.get(), sim.get(), monitor.get()});
+  const std::string cfd_early = wait_for_the_flight(*sim, cfd.get(), monitor.get(), stop, stalls);
+  std::vector<std::string> problems;                                                                       // 5
+  json sim_summary = collect_sim_folder(sim_dir, dir, problems);
+  const bool had_summary = sim_summary.is_object();
+  RunResult r;
+  r.summary = merged_summary(std::move(sim_summary), scenario_file, sc, dir, *sim, cfd.get(), monitor.get());
+  auto [status, failure] = run_status(stop, *sim, cfd.get(), cfd_early, had_summary);
+  for (const std::string& p : problems) std::cerr << "pilcfd: " << p << "\n";
+  if (!problems.empty()) r.summary["run_folder_problems"] = problems;
+  const json stall_record = stalls.record();
+  if (!stall_record.empty()) r.summary["stalls"] = stall_record;
+  r.status = status;
+  r.stop_signal = stop.signal();
+  r.summary["passed"] = status == k_status_passed;
+  if (status != k_status_passed) {
+    r.summary["exit_status"] = status;
+    r.summary["failure"] = failure;
+    std::cerr << "pilcfd: " << sc.name << ": " << failure << "\n";
+  }
+  if (!write_summary(dir / "summary.json", r.summary) && r.status == k_status_passed) r.status = k_status_no_summary;
   return r;
 }
 
 // Step 3 of `pilcfd run`: a one-way scenario's airwake database, when it is
 // not there: runs the CFD case that writes it (airwake_case, standalone,
-// `ranks` ranks) into a scratch folder next to it and renames the file into
-// place only when the run succeeded, so a half-made database never takes
-// its name. The CFD's log is left beside it (FILE.log).
-void make_airwake(const scenario::Scenario& sc, int ranks) {
+// `ranks` ranks; checked in step 1) into a scratch folder next to it and
+// renames the file into place only when the run succeeded, so a half-made
+// database never takes its name. The CFD's log is left beside it
+// (FILE.log), on every exit path. Returns 0, or the run's exit status with
+// `failure` saying why.
+int make_airwake(const scenario::Scenario& sc, int ranks, std::string& failure) {
   const scenario::AirwakeSettings& a = sc.coupling.airwake;
-  const cfd::CaseConfig c = cfd::load_case(a.make_case);
-  if (!c.output.airwake.enabled) {
-    throw std::runtime_error(a.make_case.string() + ": has no [cfd.output.airwake]; it cannot make " + a.file.string() +
-                             " (coupling.airwake_case of " + sc.file.string() + ")");
-  }
   const fs::path scratch = a.file.string() + ".making";
   const fs::path log = a.file.string() + ".log";
   fs::remove_all(scratch);
   fs::create_directories(scratch);
   std::cout << "pilcfd: " << sc.name << ": " << a.file.string() << " is missing; making it with " << ranks
-            << " solver rank(s) from " << a.make_case.string() << " (log " << log.string() << ")\n";
+            << " solver rank(s) from " << a.make_case.string() << " (log " << log.string() << ")" << std::endl;
   Child cfd("airwake", {"mpirun", "--oversubscribe", "-np", std::to_string(ranks), PILCFD_SOLVER_EXE, "--case",
                         a.make_case.string(), "--out", scratch.string()},
             scratch / "cfd.log", std::string("  [airwake cfd] "), k_mpi_env);
-  bool forwarded = false;
+  Stopping stop({&cfd}, &cfd);
+  StallWatch stalls({&cfd});
   while (!cfd.ended()) {
     pump_all({&cfd}, 200ms);
-    if (process::stop_requested() && !forwarded) {
-      cfd.signal_group(SIGTERM);
-      forwarded = true;
-    }
+    stop.poll();
+    stalls.poll();
   }
-  fs::rename(scratch / "cfd.log", log);
+  std::error_code ec;
+  fs::rename(scratch / "cfd.log", log, ec);
   const fs::path made = scratch / "airwake.h5";
-  if (cfd.status() != 0 || !fs::is_regular_file(made)) {
-    fs::remove_all(scratch);
-    throw std::runtime_error("the CFD run that makes " + a.file.string() + " failed (" + cfd.status_text() +
-                             "); see " + log.string());
+  const bool ok = cfd.status() == 0 && fs::is_regular_file(made, ec);
+  if (stop.signal() != 0 || !ok) {
+    fs::remove_all(scratch, ec);
+    if (stop.signal() != 0) {
+      failure = "stopped by " + signal_name(stop.signal()) + " while making " + a.file.string() + "; see " + log.string();
+      return 128 + stop.signal();
+    }
+    failure = "the CFD run that makes " + a.file.string() + " failed (" + cfd.status_text() + "); see " + log.string();
+    return k_status_cfd_failed;
   }
   files::commit(made, a.file);
   fs::remove_all(scratch);
   std::cout << "pilcfd: " << sc.name << ": made " << a.file.string() << " (" << fs::file_size(a.file) << " bytes, CFD "
             << cfd.cpu_s() << " CPU s)\n";
+  return 0;
 }
 
 void print_monitor(const fs::path& file) {
@@ -372,49 +524,72 @@ int fly_scenario(const Plan& p, const Options& opt) {
   std::cout << "pilcfd: " << sc.name << ": " << mode << ", pace " << p.pace.text
             << (sc.coupling.mode == scenario::CouplingMode::full ? ", " + std::to_string(p.ranks) + " solver ranks"
                                                                  : std::string())
-            << " -> " << p.dir.string() << "\n";
+            << " -> " << p.dir.string() << std::endl;
   const RunResult r = run_one(p.file, sc, p.dir, p.pace, p.ranks, opt, {});
   print_cpu(r.summary);
   if (opt.monitor) print_monitor(p.dir / "monitor.json");
-  if (process::stop_requested()) return 130;
-  if (r.sim_status == 0 && r.cfd_status != 0) return 6;
-  return r.sim_status;
+  return r.status;
 }
 
-// Step 4 of `pilcfd run` for a power sweep: the OGE reference first, then each height.
+// Step 4 of `pilcfd run` for a power sweep: the OGE reference first, then
+// each height; a stop signal ends the sweep after the run it stopped.
 int fly_sweep(const Plan& p, const Options& opt) {
   const PowerSweep& sweep = *p.sweep;
   std::cout << "pilcfd: " << p.name << ": OGE reference and " << sweep.rotor_heights_over_R.size()
             << " rotor heights, pace " << p.pace.text << " -> " << p.dir.string() << "\n";
   std::vector<SweepPoint> points;
   const RunResult ref = run_one(sweep.oge_file, *p.oge, p.dir / "oge", p.pace, p.ranks, opt, {});
-  int rc = ref.sim_status;
+  int rc = ref.status;
+  int sig = ref.stop_signal;
   for (double z : sweep.rotor_heights_over_R) {
-    if (process::stop_requested()) break;
+    if (sig == 0) sig = process::stop_signal();
+    if (sig != 0) break;
     std::ostringstream tag;
     tag << "z_" << z << "R";
     std::ostringstream zs;
     zs << z;
     const RunResult r =
         run_one(p.flight_file, p.sc, p.dir / tag.str(), p.pace, p.ranks, opt, {"--rotor-height-over-R", zs.str()});
-    rc = std::max(rc, r.sim_status);
+    rc = std::max(rc, r.status);
+    sig = r.stop_signal;
     points.push_back(SweepPoint{z, r.summary});
   }
-  const json summary = sweep_summary(sweep, ref.summary, points, process::stop_requested());
-  write_json(p.dir / "summary.json", summary);
+  json summary = sweep_summary(sweep, ref.summary, points, sig != 0);
+  const int status = sig != 0 ? 128 + sig : summary.value("passed", false) ? rc : std::max(rc, 1);
+  summary["passed"] = status == k_status_passed;
+  if (status != k_status_passed) {
+    summary["exit_status"] = status;
+    summary["failure"] = sig != 0 ? "stopped by " + signal_name(sig) : std::string("not every run passed");
+  }
+  const bool written = write_summary(p.dir / "summary.json", summary);
   print_sweep(summary);
-  if (process::stop_requested()) return 130;
-  return summary.value("passed", false) ? rc : std::max(rc, 1);
+  return !written && status == k_status_passed ? k_status_no_summary : status;
 }
 
 int run_command(const Options& opt) {
   const Plan plan = check_run(opt);  // 1
   process::install_stop_signals();   // 2
-  if (plan.sc.coupling.mode == scenario::CouplingMode::oneway && plan.sc.coupling.airwake.missing) {
-    make_airwake(plan.sc, plan.ranks);  // 3
+  // From here on the run folder exists: whatever ends the run, it gets a
+  // summary.json naming the failure (or stderr says why it could not).
+  auto failed = [&](int status, const std::string& failure) {
+    std::cerr << "pilcfd: " << plan.name << ": " << failure << "\n";
+    write_summary(plan.dir / "summary.json", failure_summary(plan.name, plan.file, status, failure));
+    return status;
+  };
+  try {
+    if (plan.sc.coupling.mode == scenario::CouplingMode::oneway && plan.sc.coupling.airwake.missing) {
+      std::string failure;
+      const int status = make_airwake(plan.sc, plan.ranks, failure);  // 3
+      if (status != 0) return failed(status, failure);
+    }
+    if (process::stop_requested()) {
+      const int sig = process::stop_signal();
+      return failed(128 + sig, "stopped by " + signal_name(sig) + " before the flight");
+    }
+    return plan.sweep ? fly_sweep(plan, opt) : fly_scenario(plan, opt);  // 4
+  } catch (const std::exception& e) {
+    return failed(cli::k_bad_input, std::string("the launcher could not run it: ") + e.what());
   }
-  if (process::stop_requested()) return 130;
-  return plan.sweep ? fly_sweep(plan, opt) : fly_scenario(plan, opt);  // 4
 }
 
 }  // namespace
@@ -427,22 +602,20 @@ int main(int argc, char** argv) {
   Options opt;
   auto* run = app.add_subcommand("run", "fly a scenario (coupled, uncoupled or a power sweep) into a run folder");
   run->add_option("scenario", opt.scenario, "scenario TOML")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", opt.out, "run folder (default runs/<scenario name>)");
+  run->add_option("--out", opt.out, "run folder (default runs/<scenario name>); it must be new or empty");
+  run->add_flag("--overwrite", opt.overwrite, "clear a run folder that holds anything (an earlier run) first");
   run->add_option("--ranks", opt.ranks, "CFD solver ranks (default coupling.ranks)")->check(CLI::Range(1, 1024));
   run->add_option("--pace", opt.pace, "lockstep | realtime | scaled:F (default coupling.pace)");
   run->add_flag("--monitor", opt.monitor, "start pilcfd-monitor too; its summary is monitor.json in the run folder");
   run->add_flag("!--no-plots", opt.plots, "do not render the PNG plots");
   run->add_option("--cfd-command", opt.cfd_command,
                   "command that starts the CFD side instead of the local mpirun line; it gets --case FILE --out DIR");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  int rc = 0;
+  if (!pilcfd::cli::parse(app, argc, argv, rc)) return rc;
   try {
     return run_command(opt);
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // refused before anything started (step 1)
     std::cerr << "pilcfd: " << e.what() << "\n";
-    return 2;
+    return pilcfd::cli::k_bad_input;
   }
 }

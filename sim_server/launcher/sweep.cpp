@@ -27,6 +27,12 @@ std::optional<PowerSweep> load_power_sweep(const std::filesystem::path& file) {
 
 namespace {
 
+// A figure of a run's summary; null when the run could not measure it (a
+// CFD that never answered: no mean disk downwash) or left no summary.
+json figure(const json& summary, const char* key) {
+  return summary.is_object() && summary.contains(key) && summary[key].is_number() ? summary[key] : json();
+}
+
 // Power per thrust^(3/2): the momentum-theory scaling that puts runs whose
 // thrust differs a little (download in ground effect, the trim) at constant thrust.
 double per_thrust(double power_W, double thrust_N) { return power_W / std::pow(thrust_N, 1.5); }
@@ -43,16 +49,22 @@ json sweep_summary(const PowerSweep& sweep, const json& oge, const std::vector<S
       "constant thrust: Cheeseman-Bennett 1 - (R/4z)^2, Hayden 1 / (0.9926 + 0.0379 (2R/z)^2) clamped to 1";
   bool ok = !interrupted && oge.value("passed", false);
   const double p_oge = per_thrust(oge.value("mean_main_rotor_power_W", 0.0), oge.value("mean_main_rotor_thrust_N", 1.0));
-  const double v_oge = oge.value("mean_disk_downwash_mps", 0.0) / std::sqrt(oge.value("mean_main_rotor_thrust_N", 1.0));
+  const json downwash_oge = figure(oge, "mean_disk_downwash_mps");
+  const json v_oge = downwash_oge.is_null() ? json()
+                                            : json(downwash_oge.get<double>() /
+                                                   std::sqrt(oge.value("mean_main_rotor_thrust_N", 1.0)));
   j["oge"] = {{"mean_main_rotor_power_W", oge.value("mean_main_rotor_power_W", 0.0)},
               {"mean_main_rotor_thrust_N", oge.value("mean_main_rotor_thrust_N", 0.0)},
-              {"mean_disk_downwash_mps", oge.value("mean_disk_downwash_mps", 0.0)},
+              {"mean_disk_downwash_mps", downwash_oge},
               {"passed", oge.value("passed", false)}};
   json ratios = json::array();
   for (const SweepPoint& p : points) {
     const double t = p.summary.value("mean_main_rotor_thrust_N", 1.0);
     const double ratio = per_thrust(p.summary.value("mean_main_rotor_power_W", 0.0), t) / p_oge;
-    const double induced = (p.summary.value("mean_disk_downwash_mps", 0.0) / std::sqrt(t)) / v_oge;
+    const json downwash = figure(p.summary, "mean_disk_downwash_mps");
+    const json induced = downwash.is_null() || v_oge.is_null()
+                             ? json()
+                             : json((downwash.get<double>() / std::sqrt(t)) / v_oge.get<double>());
     ratios.push_back({{"z_over_R", p.z_over_R},
                       {"p_ige_over_p_oge", ratio},
                       {"induced_power_ratio", induced},
@@ -60,7 +72,7 @@ json sweep_summary(const PowerSweep& sweep, const json& oge, const std::vector<S
                       {"hayden", ground_effect::hayden_power_ratio(1.0, p.z_over_R)},
                       {"mean_main_rotor_power_W", p.summary.value("mean_main_rotor_power_W", 0.0)},
                       {"mean_main_rotor_thrust_N", t},
-                      {"mean_disk_downwash_mps", p.summary.value("mean_disk_downwash_mps", 0.0)},
+                      {"mean_disk_downwash_mps", downwash},
                       {"passed", p.summary.value("passed", false)}});
     ok = ok && p.summary.value("passed", false);
   }
@@ -74,8 +86,10 @@ void print_sweep(const json& s) {
             << (s["passed"].get<bool>() ? "all runs PASSED" : "NOT all runs passed") << "\n"
             << "    z/R    P_IGE/P_OGE  induced  Cheeseman-Bennett  Hayden\n";
   for (const auto& p : s["power_ratio"]) {
-    std::printf("    %5.2f  %11.3f  %7.3f  %17.3f  %6.3f\n", p["z_over_R"].get<double>(), p["p_ige_over_p_oge"].get<double>(),
-                p["induced_power_ratio"].get<double>(), p["cheeseman_bennett"].get<double>(), p["hayden"].get<double>());
+    const std::string induced =
+        p["induced_power_ratio"].is_number() ? std::to_string(p["induced_power_ratio"].get<double>()).substr(0, 5) : "n/a";
+    std::printf("    %5.2f  %11.3f  %7s  %17.3f  %6.3f\n", p["z_over_R"].get<double>(), p["p_ige_over_p_oge"].get<double>(),
+                induced.c_str(), p["cheeseman_bennett"].get<double>(), p["hayden"].get<double>());
   }
 }
 

@@ -4,8 +4,9 @@
 // freeze and 2 s of position hold on the live CFD's inflow. Checks that every
 // exchange was answered and flown on, that the CFD's velocities are finite
 // and physical, that the aircraft stayed put, that lockstep runs are
-// bit-identical, and that a solver rank killed mid-run loses the CFD, not
-// the run, and leaves no process behind.
+// bit-identical, and that a solver rank killed mid-run stops the run at
+// once (the flight is no longer the coupled run it was meant to be), keeps
+// the CFD's log and slices, and leaves no process behind.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -135,7 +136,7 @@ TEST_F(EndToEnd, LockstepCoupledRunsAreBitIdentical) {
   EXPECT_EQ(a.summary["mean_disk_downwash_mps"], b.summary["mean_disk_downwash_mps"]);
 }
 
-TEST_F(EndToEnd, ASolverRankKilledLosesTheCfdNotTheRunAndLeavesNoProcess) {
+TEST_F(EndToEnd, ASolverRankKilledStopsTheRunAtOnceKeepsTheCfdOutputsAndLeavesNoProcess) {
   const std::string out = out_dir("kill");
   std::filesystem::remove_all(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -151,27 +152,31 @@ TEST_F(EndToEnd, ASolverRankKilledLosesTheCfdNotTheRunAndLeavesNoProcess) {
         solvers.push_back(p);
       }
     }
-    if (solvers.size() == 2 && std::filesystem::exists(out + "/timeseries.csv.partial") &&
-        std::filesystem::file_size(out + "/timeseries.csv.partial") > 20000) {
-      break;
-    }
+    // The sim writes into sim/, its own folder, while it flies (its rows
+    // stream into timeseries.csv.partial or timeseries.csv).
+    std::error_code ec_partial, ec_csv;
+    const auto partial = std::filesystem::file_size(out + "/sim/timeseries.csv.partial", ec_partial);
+    const auto csv = std::filesystem::file_size(out + "/sim/timeseries.csv", ec_csv);
+    const bool flying = (!ec_partial && partial > 20000) || (!ec_csv && csv > 20000);
+    if (solvers.size() == 2 && flying) break;
     std::this_thread::sleep_for(20ms);
   }
   ASSERT_EQ(solvers.size(), 2u) << "the solver ranks never came up";
   ASSERT_EQ(kill(solvers[1], SIGKILL), 0);
   const Flown f = read_run(out, launcher.wait_exit(120s));
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // The flight ended normally on its own inflow; the CFD's failure is recorded.
-  EXPECT_EQ(f.status, 6) << f.summary.dump(2);  // flight passed, the CFD side failed
+  // The run stopped when the CFD side ended: exit 6, not passed, the
+  // failure named; the CFD's log and slices are kept.
+  EXPECT_EQ(f.status, 6) << f.summary.dump(2);
   const auto& s = f.summary;
-  EXPECT_TRUE(s["passed"].get<bool>());
-  EXPECT_TRUE(s["cfd_lost"].get<bool>());
-  EXPECT_EQ(s["cfd_fallbacks"].get<int>(), 1);
-  EXPECT_GT(s["unanswered_exchanges"].get<int>(), 0);
-  EXPECT_LT(s["exchanges"].get<int>(), 150);
+  EXPECT_FALSE(s["passed"].get<bool>());
+  EXPECT_EQ(s["exit_status"], 6);
+  EXPECT_NE(s["failure"].get<std::string>().find("the CFD side ended"), std::string::npos) << s.dump(2);
   EXPECT_TRUE(s.contains("cfd_failed"));
-  EXPECT_LT(s["max_position_error_ft"].get<double>(), 5.0);
-  // Nothing hung: the 5 s CFD timeout plus the rest of the flight, and no process is left.
-  EXPECT_LT(wall_s, 90.0);
+  EXPECT_TRUE(std::filesystem::exists(out + "/cfd/cfd.log"));
+  EXPECT_FALSE(std::filesystem::is_empty(out + "/cfd/slices"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/sim"));  // the sim's outputs moved up
+  // Nothing hung (the kill grace at most), and no process is left.
+  EXPECT_LT(wall_s, 60.0);
   EXPECT_TRUE(processes_with(out).empty());
 }

@@ -1,0 +1,121 @@
+#include "stopping.hpp"
+
+#include <signal.h>
+
+#include <iostream>
+
+#include "pilcfd/common/process.hpp"
+
+namespace pilcfd::launcher {
+
+std::string signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGKILL: return "SIGKILL";
+    default: return "signal " + std::to_string(sig);
+  }
+}
+
+Stopping::Stopping(std::vector<Child*> children, Child* first) : m_children(std::move(children)), m_first(first) {}
+
+void Stopping::terminate(Child* c) const {
+  if (c == nullptr || c->ended()) return;
+  c->signal_group(SIGTERM);
+  c->signal_group(SIGCONT);
+}
+
+void Stopping::poll() {
+  // Each signal is taken off the flag, so that a second one is seen.
+  const int sig = process::stop_signal();
+  if (sig != 0) {
+    process::clear_stop_signal();
+    const bool first = m_signal == 0;
+    if (first) m_signal = sig;
+    const auto now = std::chrono::steady_clock::now();
+    if (first && sig == SIGINT && !m_ordered) {
+      std::cerr << "pilcfd: SIGINT received: stopping the run (the sim ends its flight and writes its outputs; "
+                << "a second SIGINT or a SIGTERM stops every process, and after " << k_stop_grace_s
+                << " s every process still running is killed)\n";
+      terminate(m_first);
+      m_kill_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(k_stop_grace_s));
+    } else if (!m_escalated) {
+      std::cerr << "pilcfd: " << signal_name(sig) << " received" << (first ? "" : " again")
+                << ": stopping every process (SIGTERM now, SIGKILL after " << k_kill_grace_s << " s)\n";
+      m_escalated = true;
+      for (Child* c : m_children) terminate(c);
+      m_kill_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(k_kill_grace_s));
+    }
+  }
+  if (m_kill_at && std::chrono::steady_clock::now() >= *m_kill_at) {
+    for (Child* c : m_children) {
+      if (c != nullptr && !c->ended()) {
+        std::cerr << "pilcfd: the " << c->name() << " (pid " << c->pid() << ") did not end within its grace: killed\n";
+        c->signal_group(SIGKILL);
+        m_killed = true;
+      }
+    }
+  }
+}
+
+void Stopping::order(const std::string& why) {
+  if (m_ordered) return;
+  m_ordered = true;
+  std::cerr << "pilcfd: " << why << ": stopping the run (SIGTERM now, SIGKILL after " << k_kill_grace_s << " s)\n";
+  if (!m_escalated) {
+    for (Child* c : m_children) terminate(c);
+    m_escalated = true;
+    m_kill_at = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                       std::chrono::duration<double>(k_kill_grace_s));
+  }
+}
+
+void StallWatch::poll() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - m_last_look < std::chrono::seconds(1)) return;
+  m_last_look = now;
+  for (Child* c : m_children) {
+    if (c == nullptr) continue;
+    const std::vector<pid_t> stopped = c->stopped_members();
+    Stall* open = nullptr;
+    for (Stall& s : m_stalls) {
+      if (s.process == c->name() && !s.over) open = &s;
+    }
+    if (stopped.empty()) {
+      if (open != nullptr) {
+        open->over = true;
+        if (open->reported) std::cerr << "pilcfd: the " << c->name() << " runs again\n";
+      }
+      continue;
+    }
+    if (open == nullptr) {
+      m_stalls.push_back(Stall{c->name(), stopped, now, now});
+      continue;
+    }
+    open->last_seen = now;
+    const double for_s = std::chrono::duration<double>(now - open->since).count();
+    if (!open->reported && for_s >= k_stall_report_s) {
+      open->reported = true;
+      std::cerr << "pilcfd: the " << c->name() << " is stalled: pid";
+      for (pid_t p : stopped) std::cerr << " " << p;
+      std::cerr << " stopped (SIGSTOP or a debugger) for " << static_cast<int>(for_s)
+                << " s; the run waits for it (SIGINT stops the run; a second SIGINT or a SIGTERM kills every "
+                   "process)\n";
+    }
+  }
+}
+
+nlohmann::json StallWatch::record() const {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Stall& s : m_stalls) {
+    const double for_s = std::chrono::duration<double>(s.last_seen - s.since).count();
+    if (!s.reported && for_s < k_stall_report_s) continue;  // a moment's stop (a signal in flight)
+    a.push_back({{"process", s.process}, {"pids", s.pids}, {"stopped_for_s", for_s}});
+  }
+  return a;
+}
+
+}  // namespace pilcfd::launcher
