@@ -23,7 +23,7 @@
 //   3 the flight model (pilcfd-sim run) into sim/, a folder of its own that
 //     is new and empty when it starts (pilcfd-sim refuses any other);
 //   4 waiting for the flight to end or for a stop signal; a CFD side that
-//     ends before the flight stops the run at once; every child is stopped
+//     fails while the sim runs stops the run at once; every child is stopped
 //     and reaped in every case, also when one of them dies or is stalled;
 //   5 the sim's outputs moved up from sim/ into the run folder, and last
 //     the run folder's summary.json: the sim's, with every process's CPU
@@ -265,9 +265,9 @@ std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& 
 }
 
 // Step 4 of a run: waits for the flight to end. A stop signal is acted on
-// as stopping.hpp says; a CFD side that ends while the flight goes on stops
-// the run at once (the flight is no longer the coupled run it was meant to
-// be). Once the sim has ended, the CFD bridge ends on the sim's CMD_STOP,
+// as stopping.hpp says; a CFD side that fails (ends with a status other than
+// 0) while the sim runs stops the run at once (the flight is no longer the
+// coupled run it was meant to be). Once the sim has ended, the CFD bridge ends on the sim's CMD_STOP,
 // the monitor on PHASE_ENDED; whoever is left after the grace period is
 // stopped: SIGTERM, then SIGKILL. Returns what ended the CFD early ("" if
 // nothing did).
@@ -279,12 +279,14 @@ std::string wait_for_the_flight(Child& sim, Child* cfd, Child* monitor, Stopping
     pump_all(all, 200ms);
     stop.poll();
     stalls.poll();
-    if (cfd != nullptr && cfd->ended() && !sim.ended() && cfd_early.empty()) {
+    // A CFD side that ends with status 0 ended on the sim's CMD_STOP, which
+    // the sim sends before it writes its summary and plots: not a failure.
+    if (cfd != nullptr && cfd->ended() && cfd->status() != 0 && !sim.ended() && cfd_early.empty()) {
       const double after_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - cfd->started()).count();
       std::ostringstream why;
       why << "the CFD side ended (" << cfd->status_text() << ") " << std::fixed << std::setprecision(1) << after_s
-          << " s after it started, before the flight ended (see cfd/cfd.log)";
+          << " s after it started, while the sim ran (see cfd/cfd.log)";
       cfd_early = why.str();
       stop.order(cfd_early);
     }

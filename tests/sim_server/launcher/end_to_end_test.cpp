@@ -6,7 +6,8 @@
 // and physical, that the aircraft stayed put, that lockstep runs are
 // bit-identical, and that a solver rank killed mid-run stops the run at
 // once (the flight is no longer the coupled run it was meant to be), keeps
-// the CFD's log and slices, and leaves no process behind.
+// the CFD's log and slices, and leaves no process behind; so does a SIGINT
+// mid-run (exit 130).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -70,6 +71,31 @@ std::vector<pid_t> processes_with(const std::string& needle) {
     }
   }
   return out;
+}
+
+// The solver ranks of the run into `out`, once its flight is under way
+// (the sim writes into sim/, its own folder, while it flies: its rows
+// stream into timeseries.csv.partial or timeseries.csv); empty after 60 s.
+std::vector<pid_t> wait_until_flying(const std::string& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<pid_t> solvers;
+  while (std::chrono::steady_clock::now() - t0 < 60s) {
+    solvers.clear();
+    for (pid_t p : processes_with(out)) {
+      std::ifstream f("/proc/" + std::to_string(p) + "/cmdline");
+      std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      if (cmd.find("pilcfd-cfd-solver") != std::string::npos && cmd.find("mpirun") == std::string::npos) {
+        solvers.push_back(p);
+      }
+    }
+    std::error_code ec_partial, ec_csv;
+    const auto partial = std::filesystem::file_size(out + "/sim/timeseries.csv.partial", ec_partial);
+    const auto csv = std::filesystem::file_size(out + "/sim/timeseries.csv", ec_csv);
+    const bool flying = (!ec_partial && partial > 20000) || (!ec_csv && csv > 20000);
+    if (solvers.size() == 2 && flying) return solvers;
+    std::this_thread::sleep_for(20ms);
+  }
+  return {};
 }
 
 class EndToEnd : public ::testing::Test {
@@ -142,25 +168,7 @@ TEST_F(EndToEnd, ASolverRankKilledStopsTheRunAtOnceKeepsTheCfdOutputsAndLeavesNo
   const auto t0 = std::chrono::steady_clock::now();
   test::PeerProcess launcher(PILCFD_LAUNCHER, {"run", k_scenario, "--out", out, "--no-plots"});
   // Once the flight is under way (the timeseries is being written), kill one solver rank.
-  std::vector<pid_t> solvers;
-  while (std::chrono::steady_clock::now() - t0 < 60s) {
-    solvers.clear();
-    for (pid_t p : processes_with(out)) {
-      std::ifstream f("/proc/" + std::to_string(p) + "/cmdline");
-      std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-      if (cmd.find("pilcfd-cfd-solver") != std::string::npos && cmd.find("mpirun") == std::string::npos) {
-        solvers.push_back(p);
-      }
-    }
-    // The sim writes into sim/, its own folder, while it flies (its rows
-    // stream into timeseries.csv.partial or timeseries.csv).
-    std::error_code ec_partial, ec_csv;
-    const auto partial = std::filesystem::file_size(out + "/sim/timeseries.csv.partial", ec_partial);
-    const auto csv = std::filesystem::file_size(out + "/sim/timeseries.csv", ec_csv);
-    const bool flying = (!ec_partial && partial > 20000) || (!ec_csv && csv > 20000);
-    if (solvers.size() == 2 && flying) break;
-    std::this_thread::sleep_for(20ms);
-  }
+  const std::vector<pid_t> solvers = wait_until_flying(out);
   ASSERT_EQ(solvers.size(), 2u) << "the solver ranks never came up";
   ASSERT_EQ(kill(solvers[1], SIGKILL), 0);
   const Flown f = read_run(out, launcher.wait_exit(120s));
@@ -178,5 +186,22 @@ TEST_F(EndToEnd, ASolverRankKilledStopsTheRunAtOnceKeepsTheCfdOutputsAndLeavesNo
   EXPECT_FALSE(std::filesystem::exists(out + "/sim"));  // the sim's outputs moved up
   // Nothing hung (the kill grace at most), and no process is left.
   EXPECT_LT(wall_s, 60.0);
+  EXPECT_TRUE(processes_with(out).empty());
+}
+
+TEST_F(EndToEnd, SigintMidRunEndsTheRunWith130AndKeepsTheCfdLogAndSlices) {
+  const std::string out = out_dir("sigint");
+  std::filesystem::remove_all(out);
+  test::PeerProcess launcher(PILCFD_LAUNCHER, {"run", k_scenario, "--out", out, "--no-plots"});
+  ASSERT_EQ(wait_until_flying(out).size(), 2u) << "the solver ranks never came up";
+  launcher.send_signal(SIGINT);
+  const Flown f = read_run(out, launcher.wait_exit(60s));
+  EXPECT_EQ(f.status, 130) << launcher.output();
+  ASSERT_TRUE(f.summary.is_object());
+  EXPECT_FALSE(f.summary["passed"].get<bool>());
+  EXPECT_NE(f.summary["failure"].get<std::string>().find("SIGINT"), std::string::npos) << f.summary.dump(2);
+  EXPECT_GT(std::filesystem::file_size(out + "/cfd/cfd.log"), 0u);
+  EXPECT_FALSE(std::filesystem::is_empty(out + "/cfd/slices"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/sim"));
   EXPECT_TRUE(processes_with(out).empty());
 }
