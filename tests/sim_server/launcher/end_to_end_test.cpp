@@ -57,15 +57,26 @@ Flown fly(const std::string& tag) {
   return read_run(out, launcher.wait_exit(240s));
 }
 
+// The command line of the process in `proc_dir`, its arguments joined by spaces ("" if
+// it has gone: reading /proc of a process that ends throws).
+std::string command_line(const std::filesystem::path& proc_dir) {
+  try {
+    std::ifstream f(proc_dir / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (char& c : cmd) c = c == '\0' ? ' ' : c;
+    return cmd;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
 // Process ids of running programs whose command line holds `needle`.
 std::vector<pid_t> processes_with(const std::string& needle) {
   std::vector<pid_t> out;
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
     const std::string name = e.path().filename();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream f(e.path() / "cmdline");
-    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    for (char& c : cmd) c = c == '\0' ? ' ' : c;
+    const std::string cmd = command_line(e.path());
     if (cmd.find(needle) != std::string::npos && cmd.find("end_to_end") == std::string::npos) {
       out.push_back(static_cast<pid_t>(std::stol(name)));
     }
@@ -82,8 +93,7 @@ std::vector<pid_t> wait_until_flying(const std::string& out) {
   while (std::chrono::steady_clock::now() - t0 < 60s) {
     solvers.clear();
     for (pid_t p : processes_with(out)) {
-      std::ifstream f("/proc/" + std::to_string(p) + "/cmdline");
-      std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      const std::string cmd = command_line("/proc/" + std::to_string(p));
       if (cmd.find("pilcfd-cfd-solver") != std::string::npos && cmd.find("mpirun") == std::string::npos) {
         solvers.push_back(p);
       }
