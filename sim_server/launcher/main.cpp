@@ -307,10 +307,12 @@ std::string wait_for_the_flight(Child& sim, Child* cfd, Child* monitor, Stopping
 
 // Every string of `j` that names a path under `from` renamed to `to`
 // (the sim's summary names its own files, which step 5 moves up).
-void move_paths(json& j, const std::string& from, const std::string& to) {
+void move_paths(json& j, const fs::path& from, const fs::path& to) {
   if (j.is_string()) {
     const std::string s = j.get<std::string>();
-    if (s.rfind(from, 0) == 0) j = to + s.substr(from.size());
+    const std::string under = (from / "").string();
+    if (s == from.string()) j = to.string();
+    else if (s.rfind(under, 0) == 0) j = (to / s.substr(under.size())).string();
   } else if (j.is_structured()) {
     for (auto& v : j) move_paths(v, from, to);
   }
@@ -323,20 +325,22 @@ json collect_sim_folder(const fs::path& sim_dir, const fs::path& dir, std::vecto
   std::error_code ec;
   if (!fs::is_directory(sim_dir, ec)) return json();
   json summary = read_json(sim_dir / "summary.json");
-  for (const auto& e : fs::directory_iterator(sim_dir, ec)) {
-    if (e.path().filename() == "summary.json") continue;
-    const fs::path to = dir / e.path().filename();
+  std::vector<fs::path> entries;  // listed first: the folder changes as they move
+  for (const auto& e : fs::directory_iterator(sim_dir, ec)) entries.push_back(e.path());
+  for (const fs::path& from : entries) {
+    if (from.filename() == "summary.json") continue;
+    const fs::path to = dir / from.filename();
     std::error_code mv;
     if (fs::exists(to, mv)) {
-      problems.push_back(to.string() + " exists: the sim's " + e.path().string() + " is left where it is");
+      problems.push_back(to.string() + " exists: the sim's " + from.string() + " is left where it is");
       continue;
     }
-    fs::rename(e.path(), to, mv);
-    if (mv) problems.push_back("cannot move " + e.path().string() + " to " + to.string() + ": " + mv.message());
+    fs::rename(from, to, mv);
+    if (mv) problems.push_back("cannot move " + from.string() + " to " + to.string() + ": " + mv.message());
   }
   fs::remove(sim_dir / "summary.json", ec);
   fs::remove(sim_dir, ec);  // only when empty: what could not be moved stays
-  if (!summary.is_null()) move_paths(summary, (sim_dir / "").string(), (dir / "").string());
+  if (!summary.is_null()) move_paths(summary, sim_dir, dir);
   return summary;
 }
 

@@ -35,9 +35,10 @@ void Stopping::poll() {
     if (first) m_signal = sig;
     const auto now = std::chrono::steady_clock::now();
     if (first && sig == SIGINT && !m_ordered) {
-      std::cerr << "pilcfd: SIGINT received: stopping the run (the sim ends its flight and writes its outputs; "
-                << "a second SIGINT or a SIGTERM stops every process, and after " << k_stop_grace_s
-                << " s every process still running is killed)\n";
+      std::cerr << "pilcfd: SIGINT received: stopping the run (SIGTERM to the "
+                << (m_first != nullptr ? m_first->name() : std::string("run"))
+                << ", which ends it and writes its outputs; a second SIGINT or a SIGTERM stops every process, and after "
+                << k_stop_grace_s << " s every process still running is killed)\n";
       terminate(m_first);
       m_kill_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(k_stop_grace_s));
@@ -51,13 +52,17 @@ void Stopping::poll() {
     }
   }
   if (m_kill_at && std::chrono::steady_clock::now() >= *m_kill_at) {
+    bool any = false;
     for (Child* c : m_children) {
       if (c != nullptr && !c->ended()) {
-        std::cerr << "pilcfd: the " << c->name() << " (pid " << c->pid() << ") did not end within its grace: killed\n";
-        c->signal_group(SIGKILL);
-        m_killed = true;
+        if (!m_killed) {
+          std::cerr << "pilcfd: the " << c->name() << " (pid " << c->pid() << ") did not end within its grace: killed\n";
+        }
+        c->signal_group(SIGKILL);  // again each turn until it is reaped
+        any = true;
       }
     }
+    m_killed = m_killed || any;
   }
 }
 

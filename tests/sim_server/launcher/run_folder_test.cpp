@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class RunFolder : public ::testing::Test {
+class LauncherRunFolder : public ::testing::Test {
  protected:
   void SetUp() override { use_private_domain(); }
 };
@@ -27,7 +27,7 @@ const std::string k_hover_hold = (k_source / "scenarios/hover_hold.toml").string
 
 }  // namespace
 
-TEST_F(RunFolder, AFolderHoldingAnEarlierRunIsRefusedUnlessOverwriteWhichClearsIt) {
+TEST_F(LauncherRunFolder, AFolderHoldingAnEarlierRunIsRefusedUnlessOverwriteWhichClearsIt) {
   const fs::path dir = fresh_dir("earlier");
   const fs::path run = dir / "run";
   fs::create_directories(run);
@@ -50,7 +50,7 @@ TEST_F(RunFolder, AFolderHoldingAnEarlierRunIsRefusedUnlessOverwriteWhichClearsI
   EXPECT_FALSE(fs::exists(run / "sim"));  // the sim's own folder, moved up
 }
 
-TEST_F(RunFolder, NumericOptionsAreFiniteAndInRangeAndARefusedCommandLineExits2) {
+TEST_F(LauncherRunFolder, NumericOptionsAreFiniteAndInRangeAndARefusedCommandLineExits2) {
   const fs::path dir = fresh_dir("options");
   for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
            {"--ranks", "nan"}, {"--ranks", "0"}, {"--ranks", "1e9"}, {"--ranks", "-3"}, {"--no-such-flag"},
@@ -68,7 +68,7 @@ TEST_F(RunFolder, NumericOptionsAreFiniteAndInRangeAndARefusedCommandLineExits2)
 // A full disk: the run folder on a tmpfs with no room left. Whatever the
 // sim managed, the launcher's summary.json cannot be written: no file
 // under that name (not a 0-byte one), and stderr says so.
-TEST_F(RunFolder, OnAFullDiskNoSummaryIsLeftUnderItsNameAndStderrSaysSo) {
+TEST_F(LauncherRunFolder, OnAFullDiskNoSummaryIsLeftUnderItsNameAndStderrSaysSo) {
   const fs::path dir = fresh_dir("full");
   const fs::path mnt = dir / "tmpfs";
   fs::create_directories(mnt);

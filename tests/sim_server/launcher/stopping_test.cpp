@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class Stopping : public ::testing::Test {
+class LauncherStopping : public ::testing::Test {
  protected:
   void SetUp() override {
     use_private_domain();
@@ -59,7 +59,7 @@ pid_t find_launcher() {
 
 }  // namespace
 
-TEST_F(Stopping, WithTheSimStoppedTwoSigintsEndTheLauncherAndEveryChild) {
+TEST_F(LauncherStopping, WithTheSimStoppedTwoSigintsEndTheLauncherAndEveryChild) {
   PacedRun r = start_paced("sigint_twice");
   const pid_t launcher = find_launcher();
   ASSERT_GT(launcher, 0);
@@ -88,7 +88,7 @@ TEST_F(Stopping, WithTheSimStoppedTwoSigintsEndTheLauncherAndEveryChild) {
   EXPECT_EQ(s["stalls"][0]["process"], "sim");
 }
 
-TEST_F(Stopping, WithTheSimStoppedOneSigtermEndsTheLauncherAndEveryChild) {
+TEST_F(LauncherStopping, WithTheSimStoppedOneSigtermEndsTheLauncherAndEveryChild) {
   PacedRun r = start_paced("sigterm");
   const pid_t launcher = find_launcher();
   ASSERT_GT(launcher, 0);
@@ -111,7 +111,7 @@ TEST_F(Stopping, WithTheSimStoppedOneSigtermEndsTheLauncherAndEveryChild) {
 // A --cfd-command that is not there: the CFD side ends at once, and so does
 // the run (not after the sim's 120 s wait for the bridge, nor flown
 // uncoupled as if it were the coupled run).
-TEST_F(Stopping, ACfdSideThatDiesAtStartStopsTheRunAtOnce) {
+TEST_F(LauncherStopping, ACfdSideThatDiesAtStartStopsTheRunAtOnce) {
   const fs::path dir = fresh_dir("cfd_dies") / "run";
   const auto t0 = std::chrono::steady_clock::now();
   auto p = start_launcher({"run", (k_source / "scenarios/hover_ige_1R_smoke.toml").string(), "--out", dir.string(),
@@ -133,7 +133,7 @@ TEST_F(Stopping, ACfdSideThatDiesAtStartStopsTheRunAtOnce) {
 // SIGINT while the one-way smoke's airwake database is being made: exit
 // 130 (not 2), the error names SIGINT, no database under its name, the
 // CFD's log kept beside it.
-TEST_F(Stopping, SigintWhileTheAirwakeIsMadeExits130AndKeepsTheLog) {
+TEST_F(LauncherStopping, SigintWhileTheAirwakeIsMadeExits130AndKeepsTheLog) {
   const fs::path dir = fresh_dir("airwake");
   const fs::path db = dir / "airwake.h5";
   const std::string db_path = db.string();
