@@ -384,12 +384,7 @@ namespace {
 // The run folder, checked before anything was flown (check_run_folder),
 // made or cleared now that the set-up has succeeded.
 void prepare_run_folder(const std::filesystem::path& dir, const FlyOptions& opt) {
-  if (opt.shared_out) {
-    check_run_folder(dir, opt);
-    std::filesystem::create_directories(dir);
-  } else {
-    files::prepare_run_folder(dir, opt.overwrite);
-  }
+  files::prepare_run_folder(dir, opt.overwrite);
 }
 
 // "SIGTERM (signal 15)": the summary's error names the signal.
@@ -531,14 +526,6 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
 void check_run_folder(const std::filesystem::path& dir, const FlyOptions& opt) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (opt.shared_out) {
-    for (const char* f : k_run_folder_files) {
-      if (fs::exists(dir / f, ec)) {
-        throw files::RunFolderError((dir / f).string() + ": --shared-out: the folder already holds an earlier run's output");
-      }
-    }
-    return;
-  }
   const bool usable = !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
   if (!usable && !opt.overwrite) files::prepare_run_folder(dir, false);  // refuses, naming the folder and --overwrite
 }

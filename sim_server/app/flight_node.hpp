@@ -41,17 +41,10 @@ struct FlyOptions {
   double pilot_timeout_s = 0.25;      // PilotInput older than this is a lost inceptor
   double cfd_startup_timeout_s = 120; // coupled: the bridge must be up and answer the first request by then
   bool overwrite = false;             // --overwrite: a run folder holding anything is cleared first
-  bool shared_out = false;            // --shared-out: the folder is the caller's (pilcfd run), made for this run
 };
 
-// The files pilcfd-sim writes into a run folder (docs/run-folder.md).
-inline constexpr const char* k_run_folder_files[] = {
-    "summary.json", "timeseries.csv", "timeseries.csv.partial", "trim_sweep.csv",
-    "positions.png", "attitudes.png",  "controls.png",           "thrust.png"};
-
 // Refuses (files::RunFolderError, exit status 2) a run folder that holds
-// anything, unless opt.overwrite; with opt.shared_out, one that holds any of
-// pilcfd-sim's own files. Changes nothing: every folder of a call is checked
+// anything, unless opt.overwrite. Changes nothing: every folder of a call is checked
 // before the first is flown, and each is made or cleared only once its
 // scenario's set-up has succeeded.
 void check_run_folder(const std::filesystem::path& dir, const FlyOptions& opt);

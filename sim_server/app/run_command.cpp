@@ -46,11 +46,7 @@ int sweep(const scenario::Scenario& sc, const std::filesystem::path& dir, const 
   net::SteadyClock wall;
   auto t0 = wall.now();
   auto points = scenario::run_trim_sweep(sc);
-  if (opt.shared_out) {
-    std::filesystem::create_directories(dir);
-  } else {
-    files::prepare_run_folder(dir, opt.overwrite);
-  }
+  files::prepare_run_folder(dir, opt.overwrite);
   auto j = scenario::write_trim_sweep(sc, points, dir, std::chrono::duration<double>(wall.now() - t0).count());
   std::cout << "pilcfd-sim: " << sc.name << ": " << (j["passed"].get<bool>() ? "PASSED" : "FAILED") << "  "
             << points.size() << " trims, power bucket at " << j["power_bucket_speed_kt"].get<double>() << " kt  -> "
@@ -102,9 +98,6 @@ CommandAction add_run_command(CLI::App& app) {
                   "run folder (default runs/<scenario name>; with several scenarios, a parent folder); "
                   "each run folder must be new or empty");
   sub->add_flag("--overwrite", opt->fly.overwrite, "clear a run folder that holds anything (an earlier run) first");
-  sub->add_flag("--shared-out", opt->fly.shared_out,
-                "one scenario, --out prepared for this run by the caller (pilcfd run), which keeps its own files "
-                "there: refused only when it already holds pilcfd-sim's outputs");
   sub->add_option("--pace", opt->pace, "lockstep | realtime | scaled:F (F in [0.01, 1000])");
   sub->add_flag("--plots", opt->plots,
                 "render PNG plots (positions, attitudes, controls, thrust) with /usr/bin/python3 and matplotlib "
@@ -139,9 +132,6 @@ CommandAction add_run_command(CLI::App& app) {
         throw std::invalid_argument("two scenarios are named \"" + sc.name + "\" (" + at->second + " and " +
                                     sc.file.string() + "); each run needs its own folder (runs/<name>): rename one");
       }
-    }
-    if (opt->fly.shared_out && (scenarios.size() != 1 || opt->out.empty() || opt->fly.overwrite)) {
-      throw std::invalid_argument("--shared-out: one scenario and --out, without --overwrite");
     }
     std::vector<std::filesystem::path> dirs;
     for (const auto& sc : scenarios) {
