@@ -430,6 +430,7 @@ RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, c
   const std::unique_ptr<Child> sim = start_sim(scenario_file, dir, sim_dir, pace, opt, sim_extra_args);     // 3
   Stopping stop({cfd.get(), sim.get(), monitor.get()}, sim.get());                                         // 4
   StallWatch stalls({cfd.get(), sim.get(), monitor.get()});
+  stalls.watch_progress(sim.get(), sim_dir / "timeseries.csv.partial");  // flushed at least once a second
   const std::string cfd_early = wait_for_the_flight(*sim, cfd.get(), monitor.get(), stop, stalls);
   std::vector<std::string> problems;                                                                       // 5
   json sim_summary = collect_sim_folder(sim_dir, dir, problems);

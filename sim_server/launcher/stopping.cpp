@@ -78,6 +78,17 @@ void Stopping::order(const std::string& why) {
   }
 }
 
+StallWatch::Stall* StallWatch::open_stall(const std::string& process, const std::string& kind) {
+  for (Stall& s : m_stalls) {
+    if (s.process == process && s.kind == kind && !s.over) return &s;
+  }
+  return nullptr;
+}
+
+void StallWatch::watch_progress(const Child* child, std::filesystem::path file) {
+  if (child != nullptr) m_progress.push_back(Progress{child, std::move(file), 0, std::nullopt});
+}
+
 void StallWatch::poll() {
   const auto now = std::chrono::steady_clock::now();
   if (now - m_last_look < std::chrono::seconds(1)) return;
@@ -85,10 +96,7 @@ void StallWatch::poll() {
   for (Child* c : m_children) {
     if (c == nullptr) continue;
     const std::vector<pid_t> stopped = c->stopped_members();
-    Stall* open = nullptr;
-    for (Stall& s : m_stalls) {
-      if (s.process == c->name() && !s.over) open = &s;
-    }
+    Stall* open = open_stall(c->name(), "stopped");
     if (stopped.empty()) {
       if (open != nullptr) {
         open->over = true;
@@ -97,7 +105,7 @@ void StallWatch::poll() {
       continue;
     }
     if (open == nullptr) {
-      m_stalls.push_back(Stall{c->name(), stopped, now, now});
+      m_stalls.push_back(Stall{c->name(), "stopped", stopped, now, now});
       continue;
     }
     open->last_seen = now;
@@ -111,14 +119,48 @@ void StallWatch::poll() {
                    "process)\n";
     }
   }
+  poll_progress(now);
+}
+
+void StallWatch::poll_progress(std::chrono::steady_clock::time_point now) {
+  for (Progress& p : m_progress) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(p.file, ec);
+    Stall* open = open_stall(p.child->name(), "no_progress");
+    const bool stopped = open_stall(p.child->name(), "stopped") != nullptr;  // reported as that already
+    if (ec || p.child->ended() || stopped || !p.grew_at || size != p.size) {
+      // Absent, ended, stopped, first seen or growing: no progress stall now.
+      p.size = ec ? 0 : size;
+      p.grew_at = ec ? std::nullopt : std::optional(now);
+      if (open != nullptr) {
+        open->over = true;
+        if (open->reported) std::cerr << "pilcfd: the " << p.child->name() << " makes progress again\n";
+      }
+      continue;
+    }
+    const double for_s = std::chrono::duration<double>(now - *p.grew_at).count();
+    if (for_s < m_no_progress_s) continue;
+    if (open == nullptr) {
+      m_stalls.push_back(Stall{p.child->name(), "no_progress", {p.child->pid()}, *p.grew_at, now});
+      open = &m_stalls.back();
+    }
+    open->last_seen = now;
+    if (!open->reported) {
+      open->reported = true;
+      std::cerr << "pilcfd: the " << p.child->name() << " is stalled: pid " << p.child->pid()
+                << " runs but its " << p.file.filename().string() << " has not grown for " << static_cast<int>(for_s)
+                << " s; the run waits for it (SIGINT stops the run; a second SIGINT or a SIGTERM kills every "
+                   "process)\n";
+    }
+  }
 }
 
 nlohmann::json StallWatch::record() const {
   nlohmann::json a = nlohmann::json::array();
   for (const Stall& s : m_stalls) {
     const double for_s = std::chrono::duration<double>(s.last_seen - s.since).count();
-    if (!s.reported && for_s < k_stall_report_s) continue;  // a moment's stop (a signal in flight)
-    a.push_back({{"process", s.process}, {"pids", s.pids}, {"stopped_for_s", for_s}});
+    if (!s.reported) continue;  // a moment's stop (a signal in flight), or progress that resumed in time
+    a.push_back({{"process", s.process}, {"kind", s.kind}, {"pids", s.pids}, {"for_s", for_s}});
   }
   return a;
 }

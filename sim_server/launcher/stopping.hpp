@@ -15,13 +15,17 @@
 // flag, which the launcher installs for SIGINT and SIGTERM.
 //
 // A stalled child is reported, not stopped: one whose process group has a
-// member stopped (state T: SIGSTOP or a debugger) for k_stall_report_s. A
-// lockstep run may be paused in a debugger and must fly the same; the user
-// ends a stalled run with Ctrl-C.
+// member stopped (state T: SIGSTOP or a debugger) for k_stall_report_s, or
+// one that runs but makes no progress: its progress file (the sim's live
+// time history, which it flushes at least once a second while it flies)
+// has not grown for k_no_progress_report_s. A lockstep run may be paused in
+// a debugger and must fly the same; the user ends a stalled run with Ctrl-C.
 
 #include <sys/types.h>
 
 #include <chrono>
+#include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -34,6 +38,7 @@ namespace pilcfd::launcher {
 inline constexpr double k_stop_grace_s = 30.0;
 inline constexpr double k_kill_grace_s = 5.0;
 inline constexpr double k_stall_report_s = 5.0;
+inline constexpr double k_no_progress_report_s = 10.0;
 
 // "SIGINT", "SIGTERM", ... ("signal N" for others).
 std::string signal_name(int sig);
@@ -67,26 +72,44 @@ class Stopping {
   std::optional<std::chrono::steady_clock::time_point> m_kill_at;
 };
 
-// Watches the children for stopped members and reports each stall once on
-// stderr; its record goes into summary.json ("stalls").
+// Watches the children for stopped members, and a child given a progress
+// file for a file that stops growing, and reports each stall once on stderr;
+// its record goes into summary.json ("stalls").
 class StallWatch {
  public:
-  explicit StallWatch(std::vector<Child*> children) : m_children(std::move(children)) {}
-  // Call once per loop turn; looks at /proc at most once a second.
+  explicit StallWatch(std::vector<Child*> children, double no_progress_report_s = k_no_progress_report_s)
+      : m_children(std::move(children)), m_no_progress_s(no_progress_report_s) {}
+  // Reports `child` when `file` exists and has not grown for the no-progress
+  // time while the child runs (a file not there yet, or gone, is no stall:
+  // the sim trims before it streams, and renames the file when it ends).
+  void watch_progress(const Child* child, std::filesystem::path file);
+  // Call once per loop turn; looks at /proc and the files at most once a second.
   void poll();
-  // [{process, pids, stopped_for_s}] of every stall seen (empty: none).
+  // [{process, kind ("stopped" | "no_progress"), pids, for_s}] of every
+  // stall seen (empty: none).
   nlohmann::json record() const;
 
  private:
   struct Stall {
     std::string process;
+    std::string kind;
     std::vector<pid_t> pids;
     std::chrono::steady_clock::time_point since;
     std::chrono::steady_clock::time_point last_seen;
     bool reported = false;
     bool over = false;
   };
+  struct Progress {
+    const Child* child;
+    std::filesystem::path file;
+    std::uintmax_t size = 0;
+    std::optional<std::chrono::steady_clock::time_point> grew_at;
+  };
+  Stall* open_stall(const std::string& process, const std::string& kind);
+  void poll_progress(std::chrono::steady_clock::time_point now);
   std::vector<Child*> m_children;
+  double m_no_progress_s;
+  std::vector<Progress> m_progress;
   std::vector<Stall> m_stalls;
   std::chrono::steady_clock::time_point m_last_look{};
 };

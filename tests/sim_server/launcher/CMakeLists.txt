@@ -30,4 +30,9 @@ if(TARGET pilcfd)
       PILCFD_LAUNCHER="$<TARGET_FILE:pilcfd>")
     add_dependencies(test_${name} pilcfd)
   endforeach()
+  # The stall watch on real child processes (the launcher's own sources).
+  pilcfd_add_gtest(NAME test_launcher_stall_watch SOURCES stall_watch_test.cpp
+    ${PROJECT_SOURCE_DIR}/sim_server/launcher/stopping.cpp ${PROJECT_SOURCE_DIR}/sim_server/launcher/children.cpp
+    LIBS pilcfd::common nlohmann_json::nlohmann_json LABELS functional TIMEOUT 60)
+  target_include_directories(test_launcher_stall_watch PRIVATE ${PROJECT_SOURCE_DIR}/sim_server/launcher)
 endif()
