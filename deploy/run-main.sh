@@ -18,4 +18,5 @@ cmake --preset release
 cmake --build --preset release -j "$(nproc)"
 echo
 echo "== pilcfd main job: coupled hover in ground effect (rotor 1.22 R) -> runs/main/hover_ige_1R/ =="
-./build/release/sim_server/launcher/pilcfd run scenarios/hover_ige_1R.toml --out runs/main/hover_ige_1R --monitor
+# --overwrite: each main job replaces the previous one in its own folder.
+./build/release/sim_server/launcher/pilcfd run scenarios/hover_ige_1R.toml --out runs/main/hover_ige_1R --monitor --overwrite

@@ -535,6 +535,11 @@ int fly_scenario(const Plan& p, const Options& opt) {
   const RunResult r = run_one(p.file, sc, p.dir, p.pace, p.ranks, opt, {});
   print_cpu(r.summary);
   if (opt.monitor) print_monitor(p.dir / "monitor.json");
+  // The sim printed its own folder (sim/); its files are in the run folder now.
+  const std::string verdict = r.status == 0 ? "passed" : "not passed (exit status " + std::to_string(r.status) + ")";
+  std::cout << "pilcfd: " << sc.name << ": " << verdict << "; the run folder " << p.dir.string()
+            << " holds summary.json, timeseries.csv" << (opt.plots ? ", the plots" : "")
+            << (sc.coupling.mode == scenario::CouplingMode::full ? " and cfd/" : "") << " (docs/launcher.md)\n";
   return r.status;
 }
 
