@@ -594,18 +594,6 @@ TEST(CockpitCalibrate, ScriptedSessionWritesTheMappingFile) {
   EXPECT_NE(again.output().find(out + ": exists; give --force"), std::string::npos) << again.output();
 }
 
-namespace {
-
-// Runs `exe args` through /bin/sh (exec: a signal reaches the program itself)
-// with stderr joined to stdout, so a test reads its messages.
-test::PeerProcess with_messages(const std::string& exe, const std::vector<std::string>& args) {
-  std::string cmd = "exec " + exe;
-  for (const auto& a : args) cmd += " '" + a + "'";
-  return test::PeerProcess("/bin/sh", {"-c", cmd + " 2>&1"});
-}
-
-}  // namespace
-
 // Issue 17: every number of the cockpit and its tools finite and in its
 // range, an unknown flag refused, all with exit status 2 at once
 // (--duration-s nan ran forever; --ig-rate-hz nan, --ig-delay-ms nan were taken).
@@ -636,10 +624,10 @@ TEST(CockpitCommandLine, NonFiniteNumbersAndUnknownFlagsExit2) {
   for (const auto& c : cases) {
     std::string line = std::filesystem::path(c.exe).filename().string();
     for (const auto& a : c.args) line += " " + a;
-    auto p = with_messages(c.exe, c.args);
+    auto p = test::with_messages(c.exe, c.args);
     EXPECT_EQ(p.wait_exit(10s), 2) << line << ": " << p.output();
   }
-  auto p = with_messages(PILCFD_COCKPIT, {"--ig-delay-ms", "nan"});
+  auto p = test::with_messages(PILCFD_COCKPIT, {"--ig-delay-ms", "nan"});
   EXPECT_EQ(p.wait_exit(10s), 2);
   EXPECT_NE(p.output().find("--ig-delay-ms"), std::string::npos) << "names the option: " << p.output();
 }
@@ -651,7 +639,7 @@ TEST(CockpitNode, FgControlsPortInUseNamesTheFlag) {
   boost::asio::io_context io;
   net::UdpReceiver taken(io, {boost::asio::ip::make_address_v4("127.0.0.1"), 0}, [](auto, auto&) {});
   const std::string listen = "127.0.0.1:" + std::to_string(taken.port());
-  auto p = with_messages(PILCFD_COCKPIT, {"--fg-controls", listen, "--duration-s", "5"});
+  auto p = test::with_messages(PILCFD_COCKPIT, {"--fg-controls", listen, "--duration-s", "5"});
   EXPECT_EQ(p.wait_exit(20s), 2) << p.output();
   EXPECT_NE(p.output().find("--fg-controls " + listen + ": cannot listen: Address already in use"),
             std::string::npos)

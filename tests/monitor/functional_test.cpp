@@ -210,18 +210,6 @@ TEST_F(MonitorOverDds, RefusesBadOptionsBeforeStarting) {
   EXPECT_EQ(bad_folder.wait_exit(10s), 2);
 }
 
-namespace {
-
-// Runs `exe args` through /bin/sh (exec: the signal a test sends reaches the
-// program itself) with stderr joined to stdout, so a test reads its messages.
-test::PeerProcess with_messages(const std::string& exe, const std::vector<std::string>& args) {
-  std::string cmd = "exec " + exe;
-  for (const auto& a : args) cmd += " '" + a + "'";
-  return test::PeerProcess("/bin/sh", {"-c", cmd + " 2>&1"});
-}
-
-}  // namespace
-
 // Issue 17: /metrics must be what a real Prometheus accepts. promtool
 // (Debian's prometheus package, deploy/install-deps.sh) lints the whole live
 // exposition, with every process's Telemetry and the newest state in it.
@@ -280,7 +268,7 @@ TEST_F(MonitorOverDds, RefusesNonFiniteNumbersAndUnknownFlagsWithStatus2) {
     EXPECT_EQ(l.wait_exit(10s), 2) << "pilcfd-monitor-load " << args[0] << (args.size() > 1 ? " " + args[1] : "");
   }
   // The message names the option.
-  auto m = with_messages(PILCFD_MONITOR_EXE, {"--duration-s", "nan"});
+  auto m = test::with_messages(PILCFD_MONITOR_EXE, {"--duration-s", "nan"});
   EXPECT_EQ(m.wait_exit(10s), 2);
   EXPECT_NE(m.output().find("--duration-s"), std::string::npos) << m.output();
 }
@@ -292,7 +280,7 @@ TEST_F(MonitorOverDds, RefusesAnUnwritableSummaryAtStart) {
   std::filesystem::create_directories(dir / "a_folder");
   // /proc takes no new file, even from root; a folder is no file.
   for (const std::string& target : {std::string("/proc/monitor.json"), (dir / "a_folder").string()}) {
-    auto m = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "30", "--json-summary", target});
+    auto m = test::with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "30", "--json-summary", target});
     EXPECT_EQ(m.wait_exit(10s), 2) << target << ": " << m.output();
     EXPECT_NE(m.output().find("--json-summary " + target), std::string::npos) << m.output();
     EXPECT_EQ(m.output().find("DDS"), std::string::npos) << "refused before the participant: " << m.output();
@@ -304,18 +292,18 @@ TEST_F(MonitorOverDds, RefusesAnUnwritableSummaryAtStart) {
 // Issue 17: --http beyond loopback is allowed (a lab dashboard) but said
 // aloud; an address already taken is refused naming --http, exit 2.
 TEST_F(MonitorOverDds, WarnsWhenHttpListensBeyondLoopbackAndRefusesATakenPort) {
-  auto wide = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "0.5", "--http", "0.0.0.0:0"});
+  auto wide = test::with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "0.5", "--http", "0.0.0.0:0"});
   EXPECT_EQ(wide.wait_exit(20s), 0) << wide.output();
   EXPECT_NE(wide.output().find("warning: --http 0.0.0.0:0 listens beyond this machine"), std::string::npos)
       << wide.output();
-  auto local = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "0.5", "--http", "127.0.0.1:0"});
+  auto local = test::with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "0.5", "--http", "127.0.0.1:0"});
   EXPECT_EQ(local.wait_exit(20s), 0) << local.output();
   EXPECT_EQ(local.output().find("warning"), std::string::npos) << local.output();
 
   boost::asio::io_context io;
   boost::asio::ip::tcp::acceptor taken(io, {boost::asio::ip::make_address("127.0.0.1"), 0});
   const std::string address = "127.0.0.1:" + std::to_string(taken.local_endpoint().port());
-  auto refused = with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "30", "--http", address});
+  auto refused = test::with_messages(PILCFD_MONITOR_EXE, {"--quiet", "--duration-s", "30", "--http", address});
   EXPECT_EQ(refused.wait_exit(10s), 2) << refused.output();
   EXPECT_NE(refused.output().find("--http " + address + ": cannot listen"), std::string::npos) << refused.output();
 }

@@ -163,4 +163,12 @@ inline void use_private_domain() {
   }
 }
 
+// Runs `exe args` through /bin/sh (exec: a signal the test sends reaches the
+// program itself) with stderr joined to stdout, so a test reads its messages.
+inline PeerProcess with_messages(const std::string& exe, const std::vector<std::string>& args) {
+  std::string cmd = "exec " + exe;
+  for (const auto& a : args) cmd += " '" + a + "'";
+  return PeerProcess("/bin/sh", {"-c", cmd + " 2>&1"});
+}
+
 }  // namespace pilcfd::test
