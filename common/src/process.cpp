@@ -44,6 +44,17 @@ void install_stop_signals() { install_stop_signals({SIGINT, SIGTERM}); }
 
 int stop_signal() { return g_stop_signal.load(); }
 void clear_stop_signal() { g_stop_signal.store(0); }
+int take_stop_signal() { return g_stop_signal.exchange(0); }
+
+std::string signal_name(int signal) {
+  switch (signal) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGKILL: return "SIGKILL";
+    default: return "signal " + std::to_string(signal);
+  }
+}
 void request_stop(int signal) { g_stop_signal.store(signal); }
 
 }  // namespace pilcfd::process

@@ -387,11 +387,9 @@ void prepare_run_folder(const std::filesystem::path& dir, const FlyOptions& opt)
   files::prepare_run_folder(dir, opt.overwrite);
 }
 
-// "SIGTERM (signal 15)": the summary's error names the signal.
-std::string signal_text(int sig) {
-  const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : nullptr;
-  return (name ? std::string(name) + " (signal " : std::string("(signal ")) + std::to_string(sig) + ")";
-}
+// "SIGTERM (signal 15)": the summary's error names the signal (the stop
+// signals installed are SIGINT and SIGTERM, both named).
+std::string signal_text(int sig) { return process::signal_name(sig) + " (signal " + std::to_string(sig) + ")"; }
 
 }  // namespace
 

@@ -408,7 +408,7 @@ json merged_summary(json summary, const fs::path& scenario_file, const scenario:
 std::pair<int, std::string> run_status(const Stopping& stop, const Child& sim, const Child* cfd,
                                        const std::string& cfd_early, bool sim_summary) {
   std::string killed = stop.killed() ? "; a process that did not end within its grace was killed" : "";
-  if (stop.signal() != 0) return {128 + stop.signal(), "stopped by " + signal_name(stop.signal()) + killed};
+  if (stop.signal() != 0) return {128 + stop.signal(), "stopped by " + process::signal_name(stop.signal()) + killed};
   if (!cfd_early.empty()) return {k_status_cfd_failed, cfd_early + "; the run was stopped" + killed};
   if (sim.status() != 0) return {sim.status(), sim_failure(sim.status()) + " (pilcfd-sim: " + sim.status_text() + ")"};
   if (cfd != nullptr && cfd->status() != 0) {
@@ -486,7 +486,8 @@ int make_airwake(const scenario::Scenario& sc, int ranks, std::string& failure) 
   if (stop.signal() != 0 || !ok) {
     fs::remove_all(scratch, ec);
     if (stop.signal() != 0) {
-      failure = "stopped by " + signal_name(stop.signal()) + " while making " + a.file.string() + "; see " + log.string();
+      failure = "stopped by " + process::signal_name(stop.signal()) + " while making " + a.file.string() + "; see " +
+                log.string();
       return 128 + stop.signal();
     }
     failure = "the CFD run that makes " + a.file.string() + " failed (" + cfd.status_text() + "); see " + log.string();
@@ -571,7 +572,7 @@ int fly_sweep(const Plan& p, const Options& opt) {
   summary["passed"] = status == k_status_passed;
   if (status != k_status_passed) {
     summary["exit_status"] = status;
-    summary["failure"] = sig != 0 ? "stopped by " + signal_name(sig) : std::string("not every run passed");
+    summary["failure"] = sig != 0 ? "stopped by " + process::signal_name(sig) : std::string("not every run passed");
   }
   const bool written = write_summary(p.dir / "summary.json", summary);
   print_sweep(summary);
@@ -596,7 +597,7 @@ int run_command(const Options& opt) {
     }
     if (process::stop_requested()) {
       const int sig = process::stop_signal();
-      return failed(128 + sig, "stopped by " + signal_name(sig) + " before the flight");
+      return failed(128 + sig, "stopped by " + process::signal_name(sig) + " before the flight");
     }
     return plan.sweep ? fly_sweep(plan, opt) : fly_scenario(plan, opt);  // 4
   } catch (const std::exception& e) {

@@ -8,16 +8,6 @@
 
 namespace pilcfd::launcher {
 
-std::string signal_name(int sig) {
-  switch (sig) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    case SIGHUP: return "SIGHUP";
-    case SIGKILL: return "SIGKILL";
-    default: return "signal " + std::to_string(sig);
-  }
-}
-
 Stopping::Stopping(std::vector<Child*> children, Child* first) : m_children(std::move(children)), m_first(first) {}
 
 void Stopping::terminate(Child* c) const {
@@ -28,9 +18,8 @@ void Stopping::terminate(Child* c) const {
 
 void Stopping::poll() {
   // Each signal is taken off the flag, so that a second one is seen.
-  const int sig = process::stop_signal();
+  const int sig = process::take_stop_signal();
   if (sig != 0) {
-    process::clear_stop_signal();
     const bool first = m_signal == 0;
     if (first) m_signal = sig;
     const auto now = std::chrono::steady_clock::now();
@@ -43,7 +32,7 @@ void Stopping::poll() {
       m_kill_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(k_stop_grace_s));
     } else if (!m_escalated) {
-      std::cerr << "pilcfd: " << signal_name(sig) << " received" << (first ? "" : " again")
+      std::cerr << "pilcfd: " << process::signal_name(sig) << " received" << (first ? "" : " again")
                 << ": stopping every process (SIGTERM now, SIGKILL after " << k_kill_grace_s << " s)\n";
       m_escalated = true;
       for (Child* c : m_children) terminate(c);

@@ -40,9 +40,6 @@ inline constexpr double k_kill_grace_s = 5.0;
 inline constexpr double k_stall_report_s = 5.0;
 inline constexpr double k_no_progress_report_s = 10.0;
 
-// "SIGINT", "SIGTERM", ... ("signal N" for others).
-std::string signal_name(int sig);
-
 class Stopping {
  public:
   // `children`: every child of the run (null entries allowed); `first`: the

@@ -150,6 +150,14 @@ TEST(StopSignals, ASignalSetsTheFlagWithItsNumberInsteadOfEndingTheProcess) {
   EXPECT_EQ(pilcfd::process::stop_signal(), SIGINT) << "the last signal is kept";
   pilcfd::process::clear_stop_signal();
   EXPECT_FALSE(pilcfd::process::stop_requested());
+  ASSERT_EQ(::raise(SIGTERM), 0);
+  EXPECT_EQ(pilcfd::process::take_stop_signal(), SIGTERM) << "taken: read and cleared at once";
+  EXPECT_EQ(pilcfd::process::take_stop_signal(), 0);
+  EXPECT_FALSE(pilcfd::process::stop_requested());
+  EXPECT_EQ(pilcfd::process::signal_name(SIGINT), "SIGINT");
+  EXPECT_EQ(pilcfd::process::signal_name(SIGTERM), "SIGTERM");
+  EXPECT_EQ(pilcfd::process::signal_name(SIGKILL), "SIGKILL");
+  EXPECT_EQ(pilcfd::process::signal_name(SIGUSR1), "signal " + std::to_string(SIGUSR1));
   pilcfd::process::install_stop_signals({SIGUSR1});
   ASSERT_EQ(::raise(SIGUSR1), 0);
   EXPECT_EQ(pilcfd::process::stop_signal(), SIGUSR1);

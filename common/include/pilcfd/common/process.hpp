@@ -4,6 +4,7 @@
 // here), its peak memory and its stop signals.
 
 #include <initializer_list>
+#include <string>
 
 namespace pilcfd::process {
 
@@ -32,6 +33,12 @@ int stop_signal();
 inline bool stop_requested() { return stop_signal() != 0; }
 // Clears the flag (a loop that has acted on one signal and waits for the next).
 void clear_stop_signal();
+// Reads and clears the flag in one step (0: none): a loop that counts
+// signals (a second SIGINT escalates) loses none that lands between a read
+// and a clear.
+int take_stop_signal();
+// "SIGINT", "SIGTERM", "SIGHUP", "SIGKILL", or "signal N".
+std::string signal_name(int signal);
 // Raises the flag as a signal would (tests, and a loop that stops itself).
 void request_stop(int signal);
 
