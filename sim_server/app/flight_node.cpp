@@ -381,12 +381,6 @@ void print_summary(const scenario::Scenario& sc, const nlohmann::json& summary, 
 
 namespace {
 
-// The run folder, checked before anything was flown (check_run_folder),
-// made or cleared now that the set-up has succeeded.
-void prepare_run_folder(const std::filesystem::path& dir, const FlyOptions& opt) {
-  files::prepare_run_folder(dir, opt.overwrite);
-}
-
 // "SIGTERM (signal 15)": the summary's error names the signal (the stop
 // signals installed are SIGINT and SIGTERM, both named).
 std::string signal_text(int sig) { return process::signal_name(sig) + " (signal " + std::to_string(sig) + ")"; }
@@ -408,7 +402,9 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
     inflow = std::make_unique<CoupledSide>(sc, run, links, wall, pace, opt);
   }
   // From here on every end of the run goes through `out` (finish or fail).
-  prepare_run_folder(dir, opt);
+  // The run folder, checked before anything was flown (run_command.cpp),
+  // made or cleared now that the set-up has succeeded.
+  files::prepare_run_folder(dir, opt.overwrite);
   scenario::RunOutput out(dir);
   std::cerr << "pilcfd-sim: " << sc.name << ": trimmed (" << run.trim().iterations << " iterations, residual "
             << run.trim().residual << "), flying " << sc.duration_s() << " s, pace " << pace.text
@@ -519,13 +515,6 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   out.finish(summary);
   print_summary(sc, summary, dir, inflow.get());
   return summary["passed"].get<bool>() ? 0 : 1;
-}
-
-void check_run_folder(const std::filesystem::path& dir, const FlyOptions& opt) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const bool usable = !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
-  if (!usable && !opt.overwrite) files::prepare_run_folder(dir, false);  // refuses, naming the folder and --overwrite
 }
 
 }  // namespace pilcfd::sim_app

@@ -43,14 +43,9 @@ struct FlyOptions {
   bool overwrite = false;             // --overwrite: a run folder holding anything is cleared first
 };
 
-// Refuses (files::RunFolderError, exit status 2) a run folder that holds
-// anything, unless opt.overwrite. Changes nothing: every folder of a call is checked
-// before the first is flown, and each is made or cleared only once its
-// scenario's set-up has succeeded.
-void check_run_folder(const std::filesystem::path& dir, const FlyOptions& opt);
-
-// Flies one scenario into `dir` (checked by check_run_folder; made or
-// cleared after the set-up: docs/run-folder.md); returns the exit status (0 passed, 1 a check failed,
+// Flies one scenario into `dir` (checked beforehand by
+// files::check_run_folder, like every folder of the call; made or cleared
+// only once this scenario's set-up has succeeded: docs/run-folder.md); returns the exit status (0 passed, 1 a check failed,
 // 4 stopped before its end by a SimCommand or SIGINT / SIGTERM). A set-up
 // that fails (the trim, the airwake database) throws before the folder is
 // touched; an error in the flight (or a write) is thrown after summary.json

@@ -138,7 +138,7 @@ CommandAction add_run_command(CLI::App& app) {
       std::filesystem::path base = opt->out.empty() ? std::filesystem::path("runs") : std::filesystem::path(opt->out);
       dirs.push_back(scenarios.size() == 1 && !opt->out.empty() ? base : base / sc.name);
     }
-    for (const auto& d : dirs) check_run_folder(d, opt->fly);
+    for (const auto& d : dirs) files::check_run_folder(d, opt->fly.overwrite);
     // Each scenario is flown whatever became of the one before: every
     // folder ends with its own summary.json.
     int rc = 0;

@@ -257,3 +257,19 @@ TEST(RunFolder, ANewOrEmptyFolderIsTakenAndAnEarlierRunIsRefusedUnlessOverwritte
   EXPECT_THROW(pilcfd::files::prepare_run_folder(file, true), pilcfd::files::RunFolderError);
   EXPECT_TRUE(fs::exists(file)) << "a file in the way is never removed";
 }
+
+TEST(RunFolder, TheCheckRefusesWhatPreparingWouldAndChangesNothing) {
+  const fs::path d = fresh_dir("run_folder_check");
+  const fs::path run = d / "new";
+  pilcfd::files::check_run_folder(run, false);
+  EXPECT_FALSE(fs::exists(run)) << "the check makes nothing";
+  fs::create_directories(run);
+  pilcfd::files::check_run_folder(run, false);  // empty: fine
+  std::ofstream(run / "summary.json") << "{}";
+  EXPECT_THROW(pilcfd::files::check_run_folder(run, false), pilcfd::files::RunFolderError);
+  pilcfd::files::check_run_folder(run, true);
+  EXPECT_TRUE(fs::exists(run / "summary.json")) << "the check clears nothing, even with overwrite";
+  const fs::path file = d / "a_file";
+  std::ofstream(file) << "x";
+  EXPECT_THROW(pilcfd::files::check_run_folder(file, true), pilcfd::files::RunFolderError);
+}
