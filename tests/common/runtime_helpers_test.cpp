@@ -21,8 +21,11 @@
 #include "pilcfd/common/percentile.hpp"
 #include "pilcfd/common/process.hpp"
 #include "pilcfd/common/run_folder.hpp"
+#include "text_files.hpp"
 
 namespace fs = std::filesystem;
+
+using pilcfd::test::read_text;
 
 namespace {
 
@@ -33,13 +36,6 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 TEST(AtomicFiles, TextReplacesTheOldFileWholeAndLeavesNoTemporary) {
@@ -47,7 +43,7 @@ TEST(AtomicFiles, TextReplacesTheOldFileWholeAndLeavesNoTemporary) {
   const fs::path f = d / "summary.json";
   pilcfd::files::write_text_atomically(f, "old\n");
   pilcfd::files::write_text_atomically(f, "{\"new\": 1}\n");
-  EXPECT_EQ(read(f), "{\"new\": 1}\n");
+  EXPECT_EQ(read_text(f), "{\"new\": 1}\n");
   EXPECT_FALSE(fs::exists(pilcfd::files::temporary_for(f)));
   EXPECT_EQ(pilcfd::files::temporary_for(f), d / "summary.json.tmp");
 }
@@ -57,7 +53,7 @@ TEST(AtomicFiles, BinaryPiecesAreWrittenInOrder) {
   const char head[3] = {'P', 'C', 'K'};
   const double values[2] = {1.5, -2.25};
   pilcfd::files::write_bytes_atomically(f, {{head, sizeof head}, {values, sizeof values}});
-  const std::string got = read(f);
+  const std::string got = read_text(f);
   ASSERT_EQ(got.size(), sizeof head + sizeof values);
   EXPECT_EQ(got.substr(0, 3), "PCK");
   double back[2];
@@ -75,7 +71,7 @@ TEST(AtomicFiles, AWriterThatThrowsKeepsTheOldFileAndLeavesNoTemporary) {
                                                  throw std::runtime_error("disk gone");
                                                }),
                std::runtime_error);
-  EXPECT_EQ(read(f), "complete\n");
+  EXPECT_EQ(read_text(f), "complete\n");
   EXPECT_FALSE(fs::exists(pilcfd::files::temporary_for(f)));
 }
 

@@ -33,10 +33,14 @@
 
 #include "child_process.hpp"
 #include "pilcfd/net/entities.hpp"
+#include "text_files.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
+
+using pilcfd::test::read_text;
+using pilcfd::test::shell;
 
 namespace {
 
@@ -48,24 +52,6 @@ fs::path run_dir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
-}
-
-// Runs a command line (through the shell); output and exit code.
-int shell(const std::string& cmd, std::string* out) {
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  std::string text;
-  char buf[4096];
-  while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) text += buf;
-  const int status = f != nullptr ? pclose(f) : -1;
-  if (out != nullptr) *out = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // FNV-1a, 64 bit: a digest of bytes that is the same on every machine.

@@ -23,6 +23,10 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "text_files.hpp"
+
+using pilcfd::test::read_text;
+using pilcfd::test::shell;
 
 namespace {
 
@@ -36,30 +40,12 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(read(dir / "summary.json")); }
+nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(read_text(dir / "summary.json")); }
 
 std::set<std::string> names_in(const fs::path& dir) {
   std::set<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
   return out;
-}
-
-// Runs a shell command line; exit status and output (stdout and stderr).
-int shell(const std::string& cmd, std::string* out = nullptr) {
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  std::string text;
-  char buf[4096];
-  while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) text += buf;
-  const int status = f != nullptr ? pclose(f) : -1;
-  if (out != nullptr) *out = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 int sim(const std::string& args, std::string* out = nullptr) { return shell(std::string(PILCFD_SIM) + " " + args, out); }
@@ -69,7 +55,7 @@ std::string scenario(const std::string& name) { return std::string(PILCFD_SCENAR
 // hover_hold.toml with `from` replaced by `to` (and its data path made
 // absolute), written to `file`.
 void write_variant(const fs::path& file, const std::string& from, const std::string& to) {
-  std::string t = read(scenario("hover_hold.toml"));
+  std::string t = read_text(scenario("hover_hold.toml"));
   t.replace(t.find("../data/uh60a"), 13, std::string(PILCFD_SCENARIOS) + "/../data/uh60a");
   const auto at = t.find(from);
   ASSERT_NE(at, std::string::npos) << from;
@@ -108,12 +94,12 @@ TEST_F(RunFolder, AFolderHoldingAnEarlierRunIsRefusedUnlessOverwrite) {
   const fs::path out = work / "run";
   std::string log;
   ASSERT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + out.string(), &log), 0) << log;
-  const std::string first = read(out / "summary.json");
+  const std::string first = read_text(out / "summary.json");
   // Refused before anything is flown; the folder is left as it was.
   EXPECT_EQ(sim("run " + scenario("hover_hold.toml") + " --out " + out.string(), &log), 2) << log;
   EXPECT_NE(log.find(out.string()), std::string::npos) << log;
   EXPECT_NE(log.find("--overwrite"), std::string::npos) << log;
-  EXPECT_EQ(read(out / "summary.json"), first);
+  EXPECT_EQ(read_text(out / "summary.json"), first);
   // --overwrite clears it: a failing run (a check it cannot meet) leaves
   // only its own files, and its summary says it failed.
   std::ofstream(out / "left_over.txt") << "from an earlier run\n";
@@ -124,7 +110,7 @@ TEST_F(RunFolder, AFolderHoldingAnEarlierRunIsRefusedUnlessOverwrite) {
   const auto s = summary(out);
   EXPECT_FALSE(s["passed"].get<bool>());
   EXPECT_EQ(s["scenario"]["file"].get<std::string>(), (work / "tight.toml").string());
-  EXPECT_EQ(s["timeseries"]["rows"].get<std::size_t>(), whole_rows(read(out / "timeseries.csv")));
+  EXPECT_EQ(s["timeseries"]["rows"].get<std::size_t>(), whole_rows(read_text(out / "timeseries.csv")));
   EXPECT_EQ(s["timeseries"]["rows"].get<std::size_t>(), 3000u);
 }
 
@@ -201,9 +187,9 @@ TEST_P(Interrupted, APacedRunKeepsEveryRowUpToItsLastStep) {
   const auto until = std::chrono::steady_clock::now() + 20s;
   while (std::chrono::steady_clock::now() < until && live_rows < 150) {
     std::this_thread::sleep_for(200ms);
-    if (fs::exists(out / "timeseries.csv.partial")) live_rows = whole_rows(read(out / "timeseries.csv.partial"));
+    if (fs::exists(out / "timeseries.csv.partial")) live_rows = whole_rows(read_text(out / "timeseries.csv.partial"));
   }
-  EXPECT_GE(live_rows, 150u) << "no flushed rows after 20 s: " << read(log_file);
+  EXPECT_GE(live_rows, 150u) << "no flushed rows after 20 s: " << read_text(log_file);
   EXPECT_EQ(kill(pid, sig), 0);
   int status = 0;
   pid_t done = 0;
@@ -216,13 +202,13 @@ TEST_P(Interrupted, APacedRunKeepsEveryRowUpToItsLastStep) {
     waitpid(pid, &status, 0);
     FAIL() << "pilcfd-sim did not end within 10 s of the signal";
   }
-  ASSERT_TRUE(WIFEXITED(status)) << read(log_file);
-  EXPECT_EQ(WEXITSTATUS(status), 4) << read(log_file);
+  ASSERT_TRUE(WIFEXITED(status)) << read_text(log_file);
+  EXPECT_EQ(WEXITSTATUS(status), 4) << read_text(log_file);
   EXPECT_EQ(names_in(out), (std::set<std::string>{"summary.json", "timeseries.csv"}));
   const auto s = summary(out);
   EXPECT_FALSE(s["passed"].get<bool>());
   EXPECT_NE(s["error"].get<std::string>().find(sig == SIGINT ? "SIGINT" : "SIGTERM"), std::string::npos) << s["error"];
-  const std::size_t rows = whole_rows(read(out / "timeseries.csv"));
+  const std::size_t rows = whole_rows(read_text(out / "timeseries.csv"));
   EXPECT_GE(rows, live_rows);
   EXPECT_EQ(s["timeseries"]["file"].get<std::string>(), "timeseries.csv");
   EXPECT_EQ(s["timeseries"]["rows"].get<std::size_t>(), rows);
@@ -253,7 +239,7 @@ TEST_F(RunFolder, AFullDiskLeavesNoSummaryAndSaysWhereTheDataIs) {
   EXPECT_NE(log.find("No space left on device"), std::string::npos) << log;
   EXPECT_NE(log.find("no summary.json was written"), std::string::npos) << log;
   EXPECT_NE(log.find((out / "timeseries.csv.partial").string()), std::string::npos) << log;
-  EXPECT_GT(whole_rows(read(out / "timeseries.csv.partial")), 0u);
+  EXPECT_GT(whole_rows(read_text(out / "timeseries.csv.partial")), 0u);
 }
 
 // --plots: a plotting script that fails makes the run fail (exit 5), and

@@ -13,8 +13,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "text_files.hpp"
 
 namespace fs = std::filesystem;
+
+using pilcfd::test::read_text;
+using pilcfd::test::replace_once;
 
 namespace {
 
@@ -45,19 +49,6 @@ fs::path work_dir(const std::string& tag) {
   return d;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void replace(std::string& text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
-
 }  // namespace
 
 TEST(LauncherChecks, APilotedScenarioAtLockstepPaceIsRefusedBeforeAnythingStarts) {
@@ -73,8 +64,8 @@ TEST(LauncherChecks, APilotedScenarioAtLockstepPaceIsRefusedBeforeAnythingStarts
 TEST(LauncherChecks, ACoupledScenarioWhoseCfdHalfIsBadIsRefusedBeforeAnythingStarts) {
   const fs::path dir = work_dir("cfd_half");
   std::string text = read_text(k_source / "scenarios/hover_ige_1R_smoke.toml");
-  replace(text, "data_dir = \"../data/uh60a\"", "data_dir = \"" + (k_source / "data/uh60a").string() + "\"");
-  replace(text, "[cfd.numerics]\n", "[cfd.numerics]\nnot_a_key = 1\n");
+  replace_once(text, "data_dir = \"../data/uh60a\"", "data_dir = \"" + (k_source / "data/uh60a").string() + "\"");
+  replace_once(text, "[cfd.numerics]\n", "[cfd.numerics]\nnot_a_key = 1\n");
   const fs::path scenario = dir / "bad_cfd_half.toml";
   std::ofstream(scenario) << text;
   const Refusal r = launch(scenario, dir / "run");

@@ -15,21 +15,17 @@
 #include <string>
 
 #include "child_process.hpp"
+#include "text_files.hpp"
 
 using namespace pilcfd;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
+using pilcfd::test::read_text;
+
 namespace {
 
 const fs::path k_source = PILCFD_SOURCE_DIR;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 void replace_line(std::string& text, const std::string& key, const std::string& value) {
   const auto at = text.find("\n" + key + " = ");

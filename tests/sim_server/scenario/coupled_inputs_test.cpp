@@ -14,33 +14,24 @@
 #include "pilcfd/common/isa.hpp"
 #include "pilcfd/common/units.hpp"
 #include "scenario.hpp"
+#include "text_files.hpp"
 
 namespace fs = std::filesystem;
 using pilcfd::config::ConfigError;
 using pilcfd::config::Table;
 namespace units = pilcfd::units;
 
+using pilcfd::test::read_text;
+using pilcfd::test::replace_once;
+
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void replace(std::string& text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
 
 // The shipped coupled smoke hover with `environment` added to its
 // [environment], written to a temporary folder (its aircraft by absolute path).
 fs::path coupled_hover(const std::string& name, const std::string& environment) {
   std::string text = read_text(fs::path(PILCFD_SOURCE_DIR) / "scenarios/hover_ige_1R_smoke.toml");
-  replace(text, "data_dir = \"../data/uh60a\"", "data_dir = \"" PILCFD_SOURCE_DIR "/data/uh60a\"");
-  replace(text, "ground_altitude_ft = 0\n", "ground_altitude_ft = 0\n" + environment);
+  replace_once(text, "data_dir = \"../data/uh60a\"", "data_dir = \"" PILCFD_SOURCE_DIR "/data/uh60a\"");
+  replace_once(text, "ground_altitude_ft = 0\n", "ground_altitude_ft = 0\n" + environment);
   const fs::path dir = fs::path(::testing::TempDir()) / "pilcfd_coupled_inputs_test";
   fs::create_directories(dir);
   std::ofstream(dir / name) << text;
