@@ -2,6 +2,7 @@
 // request carries, which replies are taken or refused, and when the rotor
 // flies on the CFD or falls back to its own inflow.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -161,7 +162,7 @@ std::filesystem::path coupled_hover_in_wind() {
   };
   replace("data_dir = \"../data/uh60a\"", "data_dir = \"" PILCFD_SOURCE_DIR "/data/uh60a\"");
   replace("ground_altitude_ft = 0\n", "ground_altitude_ft = 0\nwind_speed_kt = 20\nwind_from_deg = 90\n");
-  const auto dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_exchange_test";
+  const auto dir = std::filesystem::path(::testing::TempDir()) / ("pilcfd_exchange_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "hover_in_wind.toml") << text;
   return dir / "hover_in_wind.toml";

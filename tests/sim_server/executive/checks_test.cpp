@@ -2,6 +2,7 @@
 // check table (every entry a name the scenario reader accepts, an unknown
 // name refused), each check's reduction and unit, and the running figures.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -21,7 +22,7 @@ namespace u = pilcfd::units;
 namespace {
 
 std::filesystem::path write_case(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_checks_test";
+  auto dir = std::filesystem::path(::testing::TempDir()) / ("pilcfd_checks_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   auto p = dir / name;
   std::ofstream(p) << text;

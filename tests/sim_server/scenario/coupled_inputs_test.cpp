@@ -3,6 +3,7 @@
 // cfd_cluster/config) take one atmosphere and one wind from it, and every
 // shipped scenario loads with the readers of its run.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -32,7 +33,7 @@ fs::path coupled_hover(const std::string& name, const std::string& environment) 
   std::string text = read_text(fs::path(PILCFD_SOURCE_DIR) / "scenarios/hover_ige_1R_smoke.toml");
   replace_once(text, "data_dir = \"../data/uh60a\"", "data_dir = \"" PILCFD_SOURCE_DIR "/data/uh60a\"");
   replace_once(text, "ground_altitude_ft = 0\n", "ground_altitude_ft = 0\n" + environment);
-  const fs::path dir = fs::path(::testing::TempDir()) / "pilcfd_coupled_inputs_test";
+  const fs::path dir = fs::path(::testing::TempDir()) / ("pilcfd_coupled_inputs_test_" + std::to_string(getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / name) << text;
   return dir / name;

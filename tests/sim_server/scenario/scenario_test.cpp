@@ -1,5 +1,6 @@
 // The scenario loader (strict) and the reference trajectory.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -14,7 +15,7 @@ using pilcfd::config::ConfigError;
 namespace {
 
 std::filesystem::path write_case(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::path(::testing::TempDir()) / "pilcfd_scenario_test";
+  auto dir = std::filesystem::path(::testing::TempDir()) / ("pilcfd_scenario_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   auto p = dir / name;
   std::ofstream(p) << text;
