@@ -131,9 +131,18 @@ cmd_dds_config() {
     mkdir -p "${STATE}"
     local out="${STATE}/cyclonedds-${h}.xml"
     local tmp="${out}.tmp"
-    ADDRESS="$(addr_of "$h")" PEERS="$peers" ROLE="$h" \
+    # PILCFD_LAB_SECURITY_XML, when set, names a file whose text (a <Security>
+    # element, deploy/security/) takes the place of @SECURITY@; unset: none.
+    local security=""
+    if [[ -n "${PILCFD_LAB_SECURITY_XML:-}" ]]; then
+        [[ -r "${PILCFD_LAB_SECURITY_XML}" ]] || die "PILCFD_LAB_SECURITY_XML: cannot read '${PILCFD_LAB_SECURITY_XML}'"
+        security="$(cat "${PILCFD_LAB_SECURITY_XML}")"
+    fi
+    ADDRESS="$(addr_of "$h")" PEERS="$peers" ROLE="$h" SECURITY="$security" \
         awk '{ gsub(/@ADDRESS@/, ENVIRON["ADDRESS"]); gsub(/@ROLE@/, ENVIRON["ROLE"]);
-               if ($0 ~ /@PEERS@/) { printf "%s", ENVIRON["PEERS"]; next } print }' \
+               if ($0 ~ /@PEERS@/) { printf "%s", ENVIRON["PEERS"]; next }
+               if ($0 ~ /@SECURITY@/) { if (ENVIRON["SECURITY"] != "") print ENVIRON["SECURITY"]; next }
+               print }' \
         "${HERE}/cyclonedds-lab.xml.in" > "$tmp"
     mv "$tmp" "$out"
     echo "$out"
