@@ -18,7 +18,7 @@ configure_file(src/embedded_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_c
 
 add_library(pilcfd_net STATIC
   src/error.cpp src/qos.cpp src/domain_config.cpp src/participant.cpp
-  src/validate.cpp src/header.cpp src/waitset.cpp src/telemetry.cpp
+  src/validate.cpp src/header.cpp src/waitset.cpp src/telemetry.cpp src/interop.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 add_library(pilcfd::net ALIAS pilcfd_net)
 target_include_directories(pilcfd_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,12 +8,13 @@
 namespace pilcfd::net {
 
 namespace {
-constexpr std::array<std::pair<QosProfile, std::string_view>, 5> k_names{{
+constexpr std::array<std::pair<QosProfile, std::string_view>, 6> k_names{{
     {QosProfile::StateStream, "state_stream"},
     {QosProfile::StateHistory, "state_history"},
     {QosProfile::LargeExchange, "large_exchange"},
     {QosProfile::Command, "command"},
     {QosProfile::Telemetry, "telemetry"},
+    {QosProfile::Interop, "interop"},
 }};
 }  // namespace
 
@@ -64,6 +65,12 @@ QosSpec qos_spec(QosProfile profile) {
       s.reliable = true;
       s.depth = 4;
       s.max_blocking = 100ms;
+      break;
+    case QosProfile::Interop:
+      s.reliable = true;
+      s.depth = 1;
+      s.transient_local = true;
+      s.max_blocking = 10ms;
       break;
   }
   return s;

@@ -171,3 +171,24 @@ Reason validate(const msg::SimCommand& s) {
 }
 
 }  // namespace pilcfd::net
+
+namespace pilcfd::net {
+
+Reason validate(const msg::AircraftStateInterop& s) {
+  return first(finite_array(s.position_ned_m, "position_ned_m"), finite(s.latitude_deg, "latitude_deg"),
+               finite(s.longitude_deg, "longitude_deg"), finite(s.altitude_msl_m, "altitude_msl_m"),
+               finite(s.height_agl_m, "height_agl_m"),
+               finite_array(s.velocity_ned_mps, "velocity_ned_mps"),
+               finite_array(s.velocity_body_mps, "velocity_body_mps"),
+               finite_array(s.quaternion_body_to_ned, "quaternion_body_to_ned"),
+               finite_array(s.euler_rad, "euler_rad"), finite_array(s.body_rates_radps, "body_rates_radps"),
+               finite_array(s.acceleration_body_mps2, "acceleration_body_mps2"),
+               finite_array(s.controls_pct, "controls_pct"), finite(s.rotor_speed_radps, "rotor_speed_radps"),
+               finite(s.main_rotor_thrust_N, "main_rotor_thrust_N"),
+               finite(s.main_rotor_power_W, "main_rotor_power_W"),
+               finite(s.cfd_staleness_s, "cfd_staleness_s"),
+               in_range(s.phase, 0, pilcfd_msg_INTEROP_PHASE_ENDED, "phase"),
+               in_range(s.inflow_source, 0, pilcfd_msg_INTEROP_INFLOW_BLENDING, "inflow_source"));
+}
+
+}  // namespace pilcfd::net

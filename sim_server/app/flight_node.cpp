@@ -406,7 +406,7 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   std::unique_ptr<InflowPart> inflow;
   if (sc.coupling.mode == scenario::CouplingMode::oneway) inflow = std::make_unique<AirwakeSide>(sc, run);
   net::SteadyClock wall;
-  SimLinks links(wall);
+  SimLinks links(wall, opt.interop_rate_hz, run.dt_s());
   Pacer pacer(wall, pace, run.dt_s());
   if (sc.coupling.mode == scenario::CouplingMode::full) {
     inflow = std::make_unique<CoupledSide>(sc, run, links, wall, pace, opt);

@@ -43,6 +43,7 @@ struct FlyOptions {
   double cfd_startup_timeout_s = 120; // coupled: the bridge must be up and answer the first request by then
   bool overwrite = false;             // --overwrite: a run folder holding anything is cleared first
   progress::Mode progress = progress::Mode::automatic;  // --progress: the flight's progress on stderr
+  double interop_rate_hz = 0;         // --interop-rate-hz: AircraftStateInterop for foreign DDS readers (0: off)
 };
 
 // Flies one scenario into `dir` (checked beforehand by

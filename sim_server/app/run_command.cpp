@@ -112,6 +112,10 @@ CommandAction add_run_command(CLI::App& app) {
       ->check(cli::finite_range(0.3, 20.0));
   sub->add_option("--progress", opt->progress, "the flight's progress on stderr: auto (a bar on a terminal, lines otherwise), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
+  sub->add_option("--interop-rate-hz", opt->fly.interop_rate_hz,
+                  "publish AircraftStateInterop, the mirror of AircraftState for other vendors' DDS readers "
+                  "(docs/deploy.md), at this rate; 0 (the default): off")
+      ->check(cli::finite_range(0.0, 100.0));
   sub->add_option("--cfd-startup-timeout-s", opt->fly.cfd_startup_timeout_s,
                   "coupled: the CFD bridge must match and answer the first exchange within this")
       ->check(cli::finite_range(1.0, 3600.0));

@@ -4,14 +4,17 @@
 
 namespace pilcfd::sim_app {
 
-SimLinks::SimLinks(net::Clock& wall)
+SimLinks::SimLinks(net::Clock& wall, double interop_rate_hz, double dt_s)
     : m_wall(wall),
       m_participant("pilcfd-sim"),
       m_state_writer(m_participant, wall),
+      m_interop_rate(interop_rate_hz, dt_s),
       m_pilot_reader(m_participant),
       m_command_reader(m_participant),
       m_command_writer(m_participant, m_command_reader.topic(), wall),
-      m_telemetry(m_participant, wall) {}
+      m_telemetry(m_participant, wall) {
+  if (m_interop_rate.enabled()) m_interop_writer.emplace(m_participant, wall);
+}
 
 SimLinks::Commands SimLinks::take_commands() {
   Commands c;

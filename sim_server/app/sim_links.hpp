@@ -4,7 +4,9 @@
 // machine the CFD ranks own the cores.
 //
 //   SimLinks  AircraftState (100 Hz, every step), Telemetry (2 Hz), PilotInput
-//             and SimCommand in, SimCommand out (CMD_STOP at the end of a run)
+//             and SimCommand in, SimCommand out (CMD_STOP at the end of a run);
+//             with --interop-rate-hz, AircraftStateInterop (the foreign
+//             readers' mirror, docs/deploy.md) at that rate and at the end
 //   CfdLink   RotorSources out (one per exchange), FlowSamples in
 
 #include <chrono>
@@ -16,6 +18,7 @@
 #include "coupling/rotor_coupling.hpp"
 #include "step_record.hpp"
 #include "pilcfd/net/entities.hpp"
+#include "pilcfd/net/interop.hpp"
 #include "pilcfd/net/telemetry.hpp"
 
 namespace pilcfd::sim_app {
@@ -31,7 +34,9 @@ struct PilotLink {
 
 class SimLinks {
  public:
-  explicit SimLinks(net::Clock& wall);
+  // `interop_rate_hz` 0: no AircraftStateInterop writer at all (the topic
+  // is not even created: a secured lab's permissions need not grant it).
+  SimLinks(net::Clock& wall, double interop_rate_hz, double dt_s);
 
   // Takes the commands and pilot inputs that arrived.
   struct Commands {
@@ -42,8 +47,17 @@ class SimLinks {
   void take_pilot();
   const PilotLink& pilot() const { return m_pilot; }
 
+  // The state of step k (the k-th call), and its mirror when step k is due
+  // at the interop rate; the last state of a run (PHASE_ENDED) is mirrored
+  // always.
   void publish_state(msg::AircraftState& s, double t_s) {
-    m_state_writer.write(s, net::Nanoseconds{std::llround(t_s * 1e9)});
+    const net::Nanoseconds t{std::llround(t_s * 1e9)};
+    m_state_writer.write(s, t);
+    if (m_interop_writer &&
+        (m_interop_rate.due(m_state_writer.written()) || s.phase == pilcfd_msg_PHASE_ENDED)) {
+      msg::AircraftStateInterop m = net::interop_mirror(s);
+      m_interop_writer->write(m, t);
+    }
   }
   // CMD_STOP to every process (the CFD bridge ends with it).
   void publish_stop(const std::string& why, double t_s);
@@ -60,6 +74,8 @@ class SimLinks {
   net::Clock& m_wall;
   net::Participant m_participant;
   net::Publication<msg::AircraftState> m_state_writer;
+  net::InteropRate m_interop_rate;
+  std::optional<net::Publication<msg::AircraftStateInterop>> m_interop_writer;
   net::Subscription<msg::PilotInput> m_pilot_reader;
   // SimCommand both ways: the subscription takes pause / run / stop, the
   // writer on its topic sends CMD_STOP at the end (take_commands skips our own).

@@ -65,6 +65,38 @@ inline void fill(msg::AircraftState& s, unsigned k) {
   s.pilot_input_sample_time_ns = 77 * static_cast<int64_t>(k);
 }
 
+// Every field distinct and k-dependent; the octets take every value they
+// may (phase and inflow source 0..3), the booleans both.
+inline void fill(msg::AircraftStateInterop& s, unsigned k) {
+  s = {};
+  s.aircraft_id = 1 + k % 3;
+  for (unsigned i = 0; i < 3; ++i) {
+    s.position_ned_m[i] = val(k, i) + 1.0 / 3.0;
+    s.velocity_ned_mps[i] = val(k, i + 3);
+    s.velocity_body_mps[i] = val(k, i + 6) * 1.1;
+    s.euler_rad[i] = val(k, i + 9) * 0.01;
+    s.body_rates_radps[i] = val(k, i + 12) * 0.01;
+    s.acceleration_body_mps2[i] = val(k, i + 15) * 0.7;
+  }
+  for (unsigned i = 0; i < 4; ++i) {
+    s.quaternion_body_to_ned[i] = 0.5 - 0.001 * (k + i);
+    s.controls_pct[i] = valf(k, i + 20) + 50.1f;
+  }
+  s.latitude_deg = 36.9 + 1e-7 * k;
+  s.longitude_deg = -76.3 - 1e-7 * k;
+  s.altitude_msl_m = 15.0 + k / 7.0;
+  s.height_agl_m = 10.0 - k / 9.0;
+  s.rotor_speed_radps = 27.0 + k * 1e-3;
+  s.main_rotor_thrust_N = 71'000.0 + k;
+  s.main_rotor_power_W = 1.2e6 - k;
+  s.phase = static_cast<std::uint8_t>(k % 4);
+  s.inflow_source = static_cast<std::uint8_t>((k / 4) % 4);
+  s.inceptor_hold = (k % 2) == 0;
+  s.vortex_ring_warning = (k % 3) == 0;
+  s.cfd_staleness_s = 0.02 * k;
+  s.cfd_fallbacks = 3 * k;
+}
+
 inline void fill(msg::RotorSources& s, unsigned k, Bulk& b, std::size_t n_sources = 64, std::size_t n_queries = 32) {
   s = {};
   s.aircraft_id = 1;
@@ -174,6 +206,22 @@ inline bool same(const msg::AircraftState& a, const msg::AircraftState& b) {
          a.phase == b.phase && a.inflow_source == b.inflow_source && a.cfd_staleness_s == b.cfd_staleness_s &&
          a.inceptor_hold == b.inceptor_hold && a.pilot_input_sequence == b.pilot_input_sequence &&
          a.pilot_input_sample_time_ns == b.pilot_input_sample_time_ns;
+}
+
+inline bool same(const msg::AircraftStateInterop& a, const msg::AircraftStateInterop& b) {
+  return same(net::header_of(a), net::header_of(b)) && a.aircraft_id == b.aircraft_id &&
+         same_array(a.position_ned_m, b.position_ned_m) && a.latitude_deg == b.latitude_deg &&
+         a.longitude_deg == b.longitude_deg && a.altitude_msl_m == b.altitude_msl_m &&
+         a.height_agl_m == b.height_agl_m && same_array(a.velocity_ned_mps, b.velocity_ned_mps) &&
+         same_array(a.velocity_body_mps, b.velocity_body_mps) &&
+         same_array(a.quaternion_body_to_ned, b.quaternion_body_to_ned) && same_array(a.euler_rad, b.euler_rad) &&
+         same_array(a.body_rates_radps, b.body_rates_radps) &&
+         same_array(a.acceleration_body_mps2, b.acceleration_body_mps2) &&
+         same_array(a.controls_pct, b.controls_pct) && a.rotor_speed_radps == b.rotor_speed_radps &&
+         a.main_rotor_thrust_N == b.main_rotor_thrust_N && a.main_rotor_power_W == b.main_rotor_power_W &&
+         a.phase == b.phase && a.inflow_source == b.inflow_source && a.inceptor_hold == b.inceptor_hold &&
+         a.vortex_ring_warning == b.vortex_ring_warning && a.cfd_staleness_s == b.cfd_staleness_s &&
+         a.cfd_fallbacks == b.cfd_fallbacks;
 }
 
 inline bool same(const msg::RotorSources& a, const msg::RotorSources& b) {

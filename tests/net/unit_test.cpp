@@ -12,6 +12,7 @@
 #include "pilcfd/net/error.hpp"
 #include "pilcfd/net/header.hpp"
 #include "pilcfd/net/histogram.hpp"
+#include "pilcfd/net/interop.hpp"
 #include "pilcfd/net/messages.hpp"
 #include "pilcfd/net/qos.hpp"
 #include "samples.hpp"
@@ -73,7 +74,7 @@ TEST(Qos, BuiltQosCarriesTheSpec) {
 TEST(Qos, ProfileNamesRoundTrip) {
   for (auto p : {net::QosProfile::StateStream, net::QosProfile::StateHistory, net::QosProfile::LargeExchange,
                  net::QosProfile::Command,
-                 net::QosProfile::Telemetry}) {
+                 net::QosProfile::Telemetry, net::QosProfile::Interop}) {
     EXPECT_EQ(net::profile_from_name(net::profile_name(p)), p);
   }
   EXPECT_FALSE(net::profile_from_name("fastest").has_value());
@@ -86,6 +87,100 @@ TEST(Qos, EveryTopicHasItsProfile) {
   EXPECT_EQ(net::TopicTraits<msg::FlowSamples>::profile, net::QosProfile::LargeExchange);
   EXPECT_EQ(net::TopicTraits<msg::Telemetry>::profile, net::QosProfile::Telemetry);
   EXPECT_EQ(net::TopicTraits<msg::SimCommand>::profile, net::QosProfile::Command);
+  EXPECT_EQ(net::TopicTraits<msg::AircraftStateInterop>::profile, net::QosProfile::Interop);
+}
+
+// The interop writer offers what any foreign reader may ask for: reliable,
+// transient-local, keep-last 1, no deadline.
+TEST(Qos, InteropOffersTheMost) {
+  const auto s = net::qos_spec(net::QosProfile::Interop);
+  EXPECT_TRUE(s.reliable);
+  EXPECT_TRUE(s.transient_local);
+  EXPECT_FALSE(s.keep_all);
+  EXPECT_EQ(s.depth, 1);
+  EXPECT_FALSE(s.deadline.has_value());
+  EXPECT_EQ(profile_name(net::QosProfile::Interop), "interop");
+}
+
+// Every field of the state reaches the mirror, header and octets included.
+TEST(Interop, MirrorCarriesEveryField) {
+  for (unsigned k = 1; k <= 8; ++k) {
+    msg::AircraftState s;
+    test::fill(s, k);
+    s.header = {100u + k, 1'000'000LL * k, 77LL * k, 0xabcdu};
+    s.vortex_ring_warning = (k % 3) == 0;
+    s.cfd_fallbacks = 5 * k;
+    const msg::AircraftStateInterop m = net::interop_mirror(s);
+    EXPECT_TRUE(test::same(net::header_of(m), s.header));
+    EXPECT_EQ(m.aircraft_id, s.aircraft_id);
+    EXPECT_TRUE(test::same_array(m.position_ned_m, s.position_ned_m));
+    EXPECT_EQ(m.latitude_deg, s.latitude_deg);
+    EXPECT_EQ(m.longitude_deg, s.longitude_deg);
+    EXPECT_EQ(m.altitude_msl_m, s.altitude_msl_m);
+    EXPECT_EQ(m.height_agl_m, s.height_agl_m);
+    EXPECT_TRUE(test::same_array(m.velocity_ned_mps, s.velocity_ned_mps));
+    EXPECT_TRUE(test::same_array(m.velocity_body_mps, s.velocity_body_mps));
+    EXPECT_TRUE(test::same_array(m.quaternion_body_to_ned, s.quaternion_body_to_ned));
+    EXPECT_TRUE(test::same_array(m.euler_rad, s.euler_rad));
+    EXPECT_TRUE(test::same_array(m.body_rates_radps, s.body_rates_radps));
+    EXPECT_TRUE(test::same_array(m.acceleration_body_mps2, s.acceleration_body_mps2));
+    EXPECT_TRUE(test::same_array(m.controls_pct, s.controls_pct));
+    EXPECT_EQ(m.rotor_speed_radps, s.rotor_speed_radps);
+    EXPECT_EQ(m.main_rotor_thrust_N, s.main_rotor_thrust_N);
+    EXPECT_EQ(m.main_rotor_power_W, s.main_rotor_power_W);
+    EXPECT_EQ(m.phase, static_cast<unsigned>(s.phase));
+    EXPECT_EQ(m.inflow_source, static_cast<unsigned>(s.inflow_source));
+    EXPECT_EQ(m.inceptor_hold, s.inceptor_hold);
+    EXPECT_EQ(m.vortex_ring_warning, s.vortex_ring_warning);
+    EXPECT_EQ(m.cfd_staleness_s, s.cfd_staleness_s);
+    EXPECT_EQ(m.cfd_fallbacks, s.cfd_fallbacks);
+    EXPECT_FALSE(net::validate(m).has_value());
+  }
+}
+
+TEST(Interop, ValidationRefusesOctetsOutOfRangeAndNonFinite) {
+  msg::AircraftStateInterop m;
+  test::fill(m, 3);
+  ASSERT_FALSE(net::validate(m).has_value());
+  m.phase = 4;
+  ASSERT_TRUE(net::validate(m).has_value());
+  EXPECT_NE(net::validate(m)->find("phase"), std::string::npos);
+  test::fill(m, 3);
+  m.inflow_source = 255;
+  EXPECT_NE(net::validate(m).value_or("").find("inflow_source"), std::string::npos);
+  test::fill(m, 3);
+  m.euler_rad[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(net::validate(m).value_or("").find("euler_rad[2]"), std::string::npos);
+}
+
+// floor(T rate) evenly spaced steps of a T s run, for rates that divide the
+// step rate and rates that do not; 0 is off; more than one a step is refused.
+TEST(Interop, RatePublishesEvenlySpacedSteps) {
+  const double dt = 0.01;
+  for (double rate : {10.0, 100.0, 25.0, 3.0, 0.5, 7.3}) {
+    net::InteropRate r(rate, dt);
+    ASSERT_TRUE(r.enabled());
+    std::vector<std::uint64_t> due;
+    for (std::uint64_t k = 1; k <= 1000; ++k) {
+      if (r.due(k)) due.push_back(k);
+    }
+    EXPECT_EQ(due.size(), static_cast<std::size_t>(std::floor(10.0 * rate + 1e-9))) << rate;
+    for (std::size_t i = 1; i < due.size(); ++i) {
+      const double gap_s = static_cast<double>(due[i] - due[i - 1]) * dt;
+      EXPECT_NEAR(gap_s, 1.0 / rate, dt + 1e-12) << rate;
+    }
+  }
+  net::InteropRate ten(10.0, dt);
+  EXPECT_FALSE(ten.due(9));
+  EXPECT_TRUE(ten.due(10));  // 0.1 s
+  EXPECT_FALSE(ten.due(11));
+  EXPECT_TRUE(ten.due(20));
+  net::InteropRate off(0.0, dt);
+  EXPECT_FALSE(off.enabled());
+  EXPECT_FALSE(off.due(10));
+  EXPECT_THROW(net::InteropRate(100.5, dt), std::invalid_argument);
+  EXPECT_THROW(net::InteropRate(-1.0, dt), std::invalid_argument);
+  EXPECT_THROW(net::InteropRate(std::nan(""), dt), std::invalid_argument);
 }
 
 TEST(Error, NegativeReturnCodeBecomesExceptionNamingCallAndReason) {

@@ -96,7 +96,9 @@ class Writer {
   // A refused sample consumes no sequence number.
   void write(T& sample, Nanoseconds sim_time, WriteCheck mode = WriteCheck::Validate) {
     refuse_invalid(sample, mode);
-    m_stamper.stamp(sample.header, sim_time);
+    msg::Header h{};
+    m_stamper.stamp(h, sim_time);
+    set_header(sample, h);
     send(sample);
   }
   // Writes the sample as it is, header included (relays, replay of a recording).
@@ -229,7 +231,8 @@ class Reader : public ReaderBase {
         }
         const T& sample = *static_cast<const T*>(buf[i]);
         // A rejected sample did arrive: its sequence number counts.
-        m_counters.lost += m_sequences.observe(sample.header.source_id, sample.header.sequence_number);
+        const msg::Header h = header_of(sample);
+        m_counters.lost += m_sequences.observe(h.source_id, h.sequence_number);
         if (auto why = validate(sample)) {
           count_rejection(*why);
           continue;

@@ -13,6 +13,7 @@
 #include "aircraft_state.h"
 #include "flow_samples.h"
 #include "header.h"
+#include "interop_state.h"
 #include "pilot_input.h"
 #include "rotor_sources.h"
 #include "sim_command.h"
@@ -30,6 +31,7 @@ using Telemetry = pilcfd_msg_Telemetry;
 using Counter = pilcfd_msg_Counter;
 using SimCommand = pilcfd_msg_SimCommand;
 using Vec3f = pilcfd_msg_Vec3f;
+using AircraftStateInterop = pilcfd_msg_AircraftStateInterop;
 
 // One momentum source of RotorSources::source_floats: its six floats in
 // their order on the wire.
@@ -68,6 +70,28 @@ std::optional<std::string> validate(const msg::RotorSources& s);
 std::optional<std::string> validate(const msg::FlowSamples& s);
 std::optional<std::string> validate(const msg::Telemetry& s);
 std::optional<std::string> validate(const msg::SimCommand& s);
+std::optional<std::string> validate(const msg::AircraftStateInterop& s);
+
+// The header of a sample, for the writers' stamping and the readers'
+// sequence checks: every type carries a `header`, except the interop mirror,
+// which carries the same four fields flat (idl/interop_state.idl says why).
+template <class T>
+msg::Header header_of(const T& s) {
+  return s.header;
+}
+template <class T>
+void set_header(T& s, const msg::Header& h) {
+  s.header = h;
+}
+inline msg::Header header_of(const msg::AircraftStateInterop& s) {
+  return msg::Header{s.sequence_number, s.sim_time_ns, s.source_wall_time_ns, s.source_id};
+}
+inline void set_header(msg::AircraftStateInterop& s, const msg::Header& h) {
+  s.sequence_number = h.sequence_number;
+  s.sim_time_ns = h.sim_time_ns;
+  s.source_wall_time_ns = h.source_wall_time_ns;
+  s.source_id = h.source_id;
+}
 
 #define PILCFD_TOPIC(Type, Name, Profile)                                                  \
   template <>                                                                              \
@@ -83,6 +107,7 @@ PILCFD_TOPIC(RotorSources, "pilcfd_RotorSources", LargeExchange)
 PILCFD_TOPIC(FlowSamples, "pilcfd_FlowSamples", LargeExchange)
 PILCFD_TOPIC(Telemetry, "pilcfd_Telemetry", Telemetry)
 PILCFD_TOPIC(SimCommand, "pilcfd_SimCommand", Command)
+PILCFD_TOPIC(AircraftStateInterop, "pilcfd_AircraftStateInterop", Interop)
 #undef PILCFD_TOPIC
 
 // Points a generated sequence at a vector's storage, without copying, for

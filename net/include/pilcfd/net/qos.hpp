@@ -20,6 +20,12 @@
 //   last command (a process started after "pause" is paused).
 // - Telemetry: reliable keep-last 4, volatile; a monitor that misses one
 //   window loses nothing it cannot recompute from the next.
+// - Interop: AircraftStateInterop, for other vendors' tools. The writer
+//   offers the most, so that whatever a foreign reader asks for matches:
+//   reliable (serves reliable and best-effort readers), transient-local
+//   keep-last 1 (serves volatile readers, and a tool started late gets the
+//   newest state at once), no deadline (the rate is a run option; an offered
+//   deadline would refuse readers asking for none shorter than it).
 
 #include <chrono>
 #include <cstdint>
@@ -32,7 +38,7 @@ struct dds_qos;
 
 namespace pilcfd::net {
 
-enum class QosProfile { StateStream, StateHistory, LargeExchange, Command, Telemetry };
+enum class QosProfile { StateStream, StateHistory, LargeExchange, Command, Telemetry, Interop };
 
 // The plain description of a profile, testable without DDS.
 struct QosSpec {
