@@ -29,7 +29,10 @@ set(PILCFD_LAYERS
   "cockpit_bridge/stats|plain"
   "cockpit_bridge/visual|plain"
   "monitor/include|plain"
-  "monitor/src|plain")
+  "monitor/src|plain"
+  # The Fast DDS tool: another vendor's stack alone, nothing of Cyclone or
+  # of net/'s DDS layer (docs/deploy.md, "Foreign DDS readers").
+  "net/fastdds|no_dds")
 
 function(pilcfd_enforce_layering)
   set(manifest "${CMAKE_BINARY_DIR}/layering_manifest.txt")

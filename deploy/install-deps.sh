@@ -24,6 +24,9 @@ packages=(
   # the cockpit's decoder fuzz target (libFuzzer) and the benchmarks' CPU-time measurement
   # (deploy/check-flightgear.sh installs FlightGear itself: 1.3 GB, bench only)
   clang libclang-rt-14-dev time
+  # the foreign-reader interop tool and test (docs/deploy.md "Foreign DDS readers"): Fast DDS 2.9,
+  # Fast CDR 1.0 and fastddsgen, which generates the tool's type code from the interop IDL at build time
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # plots and reports (Debian's python3 at /usr/bin/python3)
   python3 python3-matplotlib python3-numpy
   # the ship airwake validation reads the CFD's HDF5 airwake database (cfd_cluster/validation/ship_airwake_validation.py)

@@ -12,3 +12,15 @@ target_compile_definitions(test_net_functional PRIVATE PILCFD_NET_PEER="$<TARGET
 add_dependencies(test_net_functional net_peer pilcfd-net-bench)
 
 pilcfd_add_gtest(NAME test_net_udp SOURCES udp_test.cpp LIBS pilcfd::udp LABELS functional)
+
+# The interop profile with Fast DDS (skipped, with its reason, where
+# pilcfd-fastdds-echo is not built).
+pilcfd_add_gtest(NAME test_net_fastdds_interop SOURCES fastdds_interop_test.cpp
+  LIBS pilcfd::net nlohmann_json::nlohmann_json LABELS functional TIMEOUT 180)
+target_compile_definitions(test_net_fastdds_interop PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PILCFD_BUILD_DIR="${PROJECT_BINARY_DIR}" PILCFD_SIM="$<TARGET_FILE:pilcfd-sim>")
+add_dependencies(test_net_fastdds_interop pilcfd-sim)
+if(TARGET pilcfd-fastdds-echo)
+  target_compile_definitions(test_net_fastdds_interop PRIVATE PILCFD_FASTDDS_ECHO="$<TARGET_FILE:pilcfd-fastdds-echo>")
+  add_dependencies(test_net_fastdds_interop pilcfd-fastdds-echo)
+endif()
