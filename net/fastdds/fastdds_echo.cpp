@@ -127,7 +127,7 @@ Options parse(int argc, char** argv) {
       std::fputs(k_usage, stdout);
       std::exit(0);
     }
-    if (i + 1 >= argc) usage_error(a == "" ? "empty argument" : a + ": unknown option or missing value");
+    if (i + 1 >= argc) usage_error("'" + a + "': unknown option, or an option without its value");
     const char* v = argv[++i];
     if (a == "--domain") {
       o.domain = static_cast<std::uint32_t>(whole(a, v, 0, 230));
