@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -248,10 +249,10 @@ TEST_F(FastddsInterop, BadOptionsExitWithStatus2) {
 // with its lab Cyclone configuration, the Fast DDS tool on host `cockpit`
 // with the sim's address as its one peer. The tool was ready before the sim
 // started, so it sees every sample from its match on: no gap up to
-// sequence 26, on the 10 Hz grid, the last one ended; the match comes within
-// the first 0.5 s of flight (discovery across the hosts; on an idle machine
-// the first sample arrives). Skipped where network namespaces are not
-// permitted.
+// sequence 26, on the 10 Hz grid, each in its phase; the match comes within
+// the first 1.5 s of flight (observed: at once, or after about 1 s, when the
+// first discovery exchange is not answered and the next one is). Skipped
+// where network namespaces are not permitted.
 TEST_F(FastddsInterop, AcrossLabHostsInNamespaces) {
   SKIP_WITHOUT_FASTDDS();
   if (std::system("unshare --net true >/dev/null 2>&1") != 0) {
@@ -267,7 +268,7 @@ TEST_F(FastddsInterop, AcrossLabHostsInNamespaces) {
   const auto decoded = read_lines(m_dir / "lab" / "echo.jsonl");
   ASSERT_FALSE(decoded.empty()) << run.output();
   const std::uint64_t first = decoded.front().sequence_number;
-  EXPECT_LE(first, 5u) << "the Fast DDS reader matched the sim only after " << first - 1 << " samples";
+  EXPECT_LE(first, 15u) << "the Fast DDS reader matched the sim only after " << first - 1 << " samples";
   ASSERT_EQ(decoded.size(), 27u - first) << run.output();
   for (std::size_t i = 0; i < decoded.size(); ++i) {
     const std::uint64_t seq = first + i;
@@ -280,4 +281,60 @@ TEST_F(FastddsInterop, AcrossLabHostsInNamespaces) {
   }
   // No namespace of this lab is left.
   EXPECT_NE(std::system(("ip netns list | grep -q '^" + lab + "-'").c_str()), 0) << "lab " << lab << " left behind";
+}
+
+// The known failure the profile exists for: Cyclone writes the project's
+// @appendable AircraftState as XCDR2, which Fast CDR 1.0 does not read. A
+// Fast DDS participant with readers of both types (fastdds_appendable_probe)
+// gets every AircraftStateInterop sample, so discovery and transport work;
+// of the AircraftState samples written beside them it decodes none as sent
+// (on Debian 12 none arrives: Cyclone's writer never matches the reader,
+// though Fast DDS counts the writer as matched).
+// Should a Fast DDS version read them, this fails: the profile's reason is
+// then gone and docs/deploy.md must say so.
+TEST_F(FastddsInterop, WhyTheProfileExists) {
+  SKIP_WITHOUT_FASTDDS();
+#ifdef PILCFD_FASTDDS_PROBE
+  constexpr unsigned k_count = 20;
+  test::PeerProcess probe(PILCFD_FASTDDS_PROBE, {});
+  ASSERT_TRUE(probe.wait_for_line("ready", 20s)) << probe.output();
+  net::SteadyClock clock;
+  net::Participant p("fastdds_interop_test");
+  net::Publication<msg::AircraftStateInterop> interop(p, clock);
+  net::Publication<msg::AircraftState> state(p, clock);
+  ASSERT_TRUE(interop.wait_for_readers(1, 20s)) << "the probe's interop reader never matched";
+  const bool state_matched = state.wait_for_readers(1, 5s);
+  std::vector<msg::AircraftState> sent(k_count);
+  for (unsigned k = 0; k < k_count; ++k) {
+    msg::AircraftStateInterop m;
+    test::fill(m, k + 1);
+    interop.write(m, net::Nanoseconds{100'000'000LL * (k + 1)});
+    test::fill(sent[k], k + 1);
+    state.write(sent[k], net::Nanoseconds{100'000'000LL * (k + 1)});
+    std::this_thread::sleep_for(20ms);
+  }
+  std::this_thread::sleep_for(1s);
+  probe.send_signal(SIGTERM);
+  ASSERT_EQ(probe.wait_exit(10s), 0) << probe.output();
+  EXPECT_EQ(probe.line_starting("interop matched"), "interop matched 1 samples " + std::to_string(k_count))
+      << probe.output();
+  // Matched or not (Fast DDS may refuse the XCDR2 writer at discovery or drop
+  // its samples when decoding), no sample arrives as it was sent.
+  std::istringstream lines(probe.output());
+  unsigned decoded_as_sent = 0;
+  for (std::string l; std::getline(lines, l);) {
+    unsigned long long seq = 0;
+    unsigned id = 0;
+    double north = 0;
+    if (std::sscanf(l.c_str(), "appendable sample sequence %llu aircraft_id %u north_m %lf", &seq, &id, &north) == 3 &&
+        seq >= 1 && seq <= k_count) {
+      decoded_as_sent += (id == sent[seq - 1].aircraft_id && north == sent[seq - 1].position_ned_m[0]) ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(decoded_as_sent, 0u) << probe.output();
+  std::cerr << "Fast DDS and the @appendable AircraftState: writer " << (state_matched ? "matched" : "not matched")
+            << "; " << probe.line_starting("appendable matched") << "\n";
+#else
+  GTEST_SKIP() << "fastdds_appendable_probe is not built";
+#endif
 }
