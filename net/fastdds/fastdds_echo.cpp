@@ -14,6 +14,7 @@
 // stopped by SIGINT / SIGTERM), 1 when --timeout-s passed first, 2 for a bad
 // command line (before anything is created), 3 when Fast DDS refused to set up.
 
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -22,7 +23,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <atomic>
 #include <cerrno>
@@ -37,8 +37,8 @@
 #include <string>
 #include <vector>
 
-#include "interop_state.h"
 #include "fastdds_participant.hpp"
+#include "interop_state.h"
 #include "interop_statePubSubTypes.h"
 
 namespace {
@@ -52,18 +52,20 @@ constexpr int k_exit_usage = 2;
 constexpr int k_exit_dds = 3;
 
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+void on_signal(int) {
+  g_stop = true;
+}
 
 struct Options {
   std::uint32_t domain = 0;
   std::string topic = "pilcfd_AircraftStateInterop";
-  std::string echo_topic;                // empty: no echo writer
-  std::uint64_t count = 0;               // 0: until stopped
-  double timeout_s = 0;                  // 0: none
-  std::string out;                       // empty: standard output
-  std::string interface = "127.0.0.1";   // the one interface used and announced
-  std::vector<std::string> peers;        // default: 127.0.0.1
-  std::uint32_t peer_range = 60;         // participant indices probed on each peer
+  std::string echo_topic;               // empty: no echo writer
+  std::uint64_t count = 0;              // 0: until stopped
+  double timeout_s = 0;                 // 0: none
+  std::string out;                      // empty: standard output
+  std::string interface = "127.0.0.1";  // the one interface used and announced
+  std::vector<std::string> peers;       // default: 127.0.0.1
+  std::uint32_t peer_range = 60;        // participant indices probed on each peer
 };
 
 const char* const k_usage =
@@ -125,7 +127,8 @@ Options parse(int argc, char** argv) {
       std::fputs(k_usage, stdout);
       std::exit(0);
     }
-    if (i + 1 >= argc) usage_error("'" + a + "': unknown option, or an option without its value");
+    if (i + 1 >= argc)
+      usage_error("'" + a + "': unknown option, or an option without its value");
     const char* v = argv[++i];
     if (a == "--domain") {
       o.domain = static_cast<std::uint32_t>(whole(a, v, 0, 230));
@@ -149,27 +152,33 @@ Options parse(int argc, char** argv) {
       usage_error(a + ": unknown option");
     }
   }
-  if (o.topic.empty()) usage_error("--topic: empty topic name");
-  if (o.echo_topic == o.topic) usage_error("--echo-topic: must differ from --topic (" + o.topic + ")");
-  if (o.peers.empty()) o.peers.push_back("127.0.0.1");
+  if (o.topic.empty())
+    usage_error("--topic: empty topic name");
+  if (o.echo_topic == o.topic)
+    usage_error("--echo-topic: must differ from --topic (" + o.topic + ")");
+  if (o.peers.empty())
+    o.peers.push_back("127.0.0.1");
   return o;
 }
 
 void print_array(std::FILE* f, const char* name, const double* v, std::size_t n) {
   std::fprintf(f, ",\"%s\":[", name);
-  for (std::size_t i = 0; i < n; ++i) std::fprintf(f, "%s%.17g", i ? "," : "", v[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fprintf(f, "%s%.17g", i ? "," : "", v[i]);
   std::fputc(']', f);
 }
 
 // One JSON object on one line, every field, in the IDL's order.
 void print_sample(std::FILE* f, const AircraftStateInterop& s) {
-  std::fprintf(f, "{\"sequence_number\":%llu,\"sim_time_ns\":%lld,\"source_wall_time_ns\":%lld,\"source_id\":%u",
+  std::fprintf(f,
+               "{\"sequence_number\":%llu,\"sim_time_ns\":%lld,\"source_wall_time_ns\":%lld,\"source_id\":%u",
                static_cast<unsigned long long>(s.sequence_number()), static_cast<long long>(s.sim_time_ns()),
                static_cast<long long>(s.source_wall_time_ns()), static_cast<unsigned>(s.source_id()));
   std::fprintf(f, ",\"aircraft_id\":%u", static_cast<unsigned>(s.aircraft_id()));
   print_array(f, "position_ned_m", s.position_ned_m().data(), 3);
-  std::fprintf(f, ",\"latitude_deg\":%.17g,\"longitude_deg\":%.17g,\"altitude_msl_m\":%.17g,\"height_agl_m\":%.17g",
-               s.latitude_deg(), s.longitude_deg(), s.altitude_msl_m(), s.height_agl_m());
+  std::fprintf(
+      f, ",\"latitude_deg\":%.17g,\"longitude_deg\":%.17g,\"altitude_msl_m\":%.17g,\"height_agl_m\":%.17g",
+      s.latitude_deg(), s.longitude_deg(), s.altitude_msl_m(), s.height_agl_m());
   print_array(f, "velocity_ned_mps", s.velocity_ned_mps().data(), 3);
   print_array(f, "velocity_body_mps", s.velocity_body_mps().data(), 3);
   print_array(f, "quaternion_body_to_ned", s.quaternion_body_to_ned().data(), 4);
@@ -207,7 +216,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
   if (!o.out.empty()) {
     file.reset(std::fopen(o.out.c_str(), "w"));
-    if (!file) usage_error("--out: cannot write " + o.out + ": " + std::strerror(errno));
+    if (!file)
+      usage_error("--out: cannot write " + o.out + ": " + std::strerror(errno));
     out = file.get();
   }
   std::signal(SIGINT, on_signal);
@@ -236,7 +246,8 @@ int main(int argc, char** argv) {
   fdds::DataReader* reader = topic && sub ? sub->create_datareader(topic, rq) : nullptr;
   fdds::DataWriter* echo = nullptr;
   if (reader != nullptr && !o.echo_topic.empty()) {
-    fdds::Topic* echo_topic = e.participant->create_topic(o.echo_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* echo_topic =
+        e.participant->create_topic(o.echo_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     fdds::Publisher* pub = e.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -244,7 +255,8 @@ int main(int argc, char** argv) {
     wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     wq.history().depth = 1;
     echo = echo_topic && pub ? pub->create_datawriter(echo_topic, wq) : nullptr;
-    if (echo == nullptr) reader = nullptr;
+    if (echo == nullptr)
+      reader = nullptr;
   }
   if (reader == nullptr) {
     std::fprintf(stderr, "pilcfd-fastdds-echo: Fast DDS refused the topic, reader or echo writer\n");
@@ -260,29 +272,36 @@ int main(int argc, char** argv) {
   fdds::SampleInfo info;
   bool timed_out = false;
   while (!g_stop && (o.count == 0 || received < o.count)) {
-    if (o.timeout_s > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.timeout_s) {
+    if (o.timeout_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.timeout_s) {
       timed_out = true;
       break;
     }
     // Sleeps on Fast DDS's condition variable until data or 100 ms.
     reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
     while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data)
+        continue;
       auto [it, first] = last_by_source.emplace(s.source_id(), s.sequence_number());
       if (!first) {
-        if (s.sequence_number() > it->second + 1) lost += s.sequence_number() - it->second - 1;
+        if (s.sequence_number() > it->second + 1)
+          lost += s.sequence_number() - it->second - 1;
         it->second = s.sequence_number();
       }
       last_sequence = s.sequence_number();
       ++received;
       print_sample(out, s);
-      if (echo != nullptr) echo->write(&s);
-      if (o.count != 0 && received >= o.count) break;
+      if (echo != nullptr)
+        echo->write(&s);
+      if (o.count != 0 && received >= o.count)
+        break;
     }
     std::fflush(out);
   }
   std::fflush(out);
-  std::fprintf(stderr, "pilcfd-fastdds-echo: %llu samples on %s (domain %u), %llu lost (sequence gaps), last sequence %llu%s\n",
+  std::fprintf(stderr,
+               "pilcfd-fastdds-echo: %llu samples on %s (domain %u), %llu lost (sequence gaps), last "
+               "sequence %llu%s\n",
                static_cast<unsigned long long>(received), o.topic.c_str(), o.domain,
                static_cast<unsigned long long>(lost), static_cast<unsigned long long>(last_sequence),
                timed_out ? ", timed out" : "");

@@ -7,9 +7,9 @@
 // discovery ports of participant indices 0..peer_range-1 on it, as Cyclone's
 // configurations do (MaxAutoParticipantIndex).
 
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <cstdint>
 #include <memory>

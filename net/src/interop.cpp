@@ -20,7 +20,8 @@ static_assert(pilcfd_msg_INTEROP_INFLOW_BLENDING == pilcfd_msg_INFLOW_BLENDING);
 namespace {
 template <std::size_t N, class V>
 void copy(V (&dst)[N], const V (&src)[N]) {
-  for (std::size_t i = 0; i < N; ++i) dst[i] = src[i];
+  for (std::size_t i = 0; i < N; ++i)
+    dst[i] = src[i];
 }
 }  // namespace
 
@@ -53,7 +54,8 @@ msg::AircraftStateInterop interop_mirror(const msg::AircraftState& s) {
 }
 
 InteropRate::InteropRate(double rate_hz, double dt_s) : m_rate_hz(rate_hz), m_dt_s(dt_s) {
-  if (!std::isfinite(dt_s) || dt_s <= 0) throw std::invalid_argument("InteropRate: dt_s must be positive");
+  if (!std::isfinite(dt_s) || dt_s <= 0)
+    throw std::invalid_argument("InteropRate: dt_s must be positive");
   if (!std::isfinite(rate_hz) || rate_hz < 0 || rate_hz * dt_s > 1.0 + 1e-9) {
     throw std::invalid_argument("interop rate " + std::to_string(rate_hz) + " Hz outside [0, " +
                                 std::to_string(1.0 / dt_s) + "] (0: off; at most one sample a step)");
@@ -61,10 +63,13 @@ InteropRate::InteropRate(double rate_hz, double dt_s) : m_rate_hz(rate_hz), m_dt
 }
 
 bool InteropRate::due(std::uint64_t k) const {
-  if (!enabled() || k == 0) return false;
+  if (!enabled() || k == 0)
+    return false;
   // A small margin so that k dt rate landing on a whole number in exact
   // arithmetic counts as reaching it whatever the rounding of dt and rate.
-  const auto n = [&](std::uint64_t i) { return std::floor(static_cast<double>(i) * m_dt_s * m_rate_hz + 1e-9); };
+  const auto n = [&](std::uint64_t i) {
+    return std::floor(static_cast<double>(i) * m_dt_s * m_rate_hz + 1e-9);
+  };
   return n(k) > n(k - 1);
 }
 

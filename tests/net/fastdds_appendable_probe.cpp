@@ -30,7 +30,9 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+void on_signal(int) {
+  g_stop = true;
+}
 
 fdds::DataReader* reader_of(fdds::DomainParticipant* p, fdds::Subscriber* sub, fdds::TopicDataType* t,
                             const char* topic_name, bool xcdr2) {
@@ -45,7 +47,8 @@ fdds::DataReader* reader_of(fdds::DomainParticipant* p, fdds::Subscriber* sub, f
   if (xcdr2) {
     // Asks for XCDR2 as well as XCDR1, so that the failure is not this
     // reader's request (Cyclone still does not match it: docs/deploy.md).
-    q.type_consistency().representation.m_value = {fdds::XCDR2_DATA_REPRESENTATION, fdds::XCDR_DATA_REPRESENTATION};
+    q.type_consistency().representation.m_value = {fdds::XCDR2_DATA_REPRESENTATION,
+                                                   fdds::XCDR_DATA_REPRESENTATION};
   }
   return topic ? sub->create_datareader(topic, q) : nullptr;
 }
@@ -55,16 +58,20 @@ fdds::DataReader* reader_of(fdds::DomainParticipant* p, fdds::Subscriber* sub, f
 int main() {
   std::signal(SIGTERM, on_signal);
   std::uint32_t domain = 0;
-  if (const char* d = std::getenv("PILCFD_DDS_DOMAIN")) domain = static_cast<std::uint32_t>(std::atoi(d));
+  if (const char* d = std::getenv("PILCFD_DDS_DOMAIN"))
+    domain = static_cast<std::uint32_t>(std::atoi(d));
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* p = factory->create_participant(
       domain, pilcfd::fastdds::participant_qos("fastdds_appendable_probe", "127.0.0.1", {"127.0.0.1"}, 60));
-  if (p == nullptr) return 3;
+  if (p == nullptr)
+    return 3;
   fdds::Subscriber* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataReader* interop =
-      reader_of(p, sub, new pilcfd::msg::AircraftStateInteropPubSubType(), "pilcfd_AircraftStateInterop", false);
-  fdds::DataReader* state = reader_of(p, sub, new pilcfd::msg::AircraftStatePubSubType(), "pilcfd_AircraftState", true);
-  if (interop == nullptr || state == nullptr) return 3;
+  fdds::DataReader* interop = reader_of(p, sub, new pilcfd::msg::AircraftStateInteropPubSubType(),
+                                        "pilcfd_AircraftStateInterop", false);
+  fdds::DataReader* state =
+      reader_of(p, sub, new pilcfd::msg::AircraftStatePubSubType(), "pilcfd_AircraftState", true);
+  if (interop == nullptr || state == nullptr)
+    return 3;
   std::printf("ready\n");
   std::fflush(stdout);
   unsigned interop_samples = 0, state_samples = 0;
@@ -72,14 +79,16 @@ int main() {
     interop->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 50'000'000));
     fdds::SampleInfo info;
     pilcfd::msg::AircraftStateInterop i;
-    while (interop->take_next_sample(&i, &info) == ReturnCode_t::RETCODE_OK) interop_samples += info.valid_data;
+    while (interop->take_next_sample(&i, &info) == ReturnCode_t::RETCODE_OK)
+      interop_samples += info.valid_data;
     pilcfd::msg::AircraftState s;
     while (state->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data)
+        continue;
       ++state_samples;
       std::printf("appendable sample sequence %llu aircraft_id %u north_m %.17g\n",
-                  static_cast<unsigned long long>(s.stamp().sequence_number()), static_cast<unsigned>(s.aircraft_id()),
-                  s.position_ned_m()[0]);
+                  static_cast<unsigned long long>(s.stamp().sequence_number()),
+                  static_cast<unsigned>(s.aircraft_id()), s.position_ned_m()[0]);
     }
   }
   fdds::SubscriptionMatchedStatus mi, ms;

@@ -34,10 +34,10 @@ const char* const k_echo = PILCFD_FASTDDS_ECHO;
 const char* const k_echo = nullptr;
 #endif
 
-#define SKIP_WITHOUT_FASTDDS()                                                                      \
-  if (k_echo == nullptr) {                                                                          \
+#define SKIP_WITHOUT_FASTDDS()                                                                          \
+  if (k_echo == nullptr) {                                                                              \
     GTEST_SKIP() << "pilcfd-fastdds-echo is not built: Fast DDS, Fast CDR or fastddsgen was not found " \
-                    "at configure time (deploy/install-deps.sh installs them)";                     \
+                    "at configure time (deploy/install-deps.sh installs them)";                         \
   }
 
 class FastddsInterop : public ::testing::Test {
@@ -57,7 +57,8 @@ class FastddsInterop : public ::testing::Test {
 template <std::size_t N, class V>
 void read_array(const nlohmann::json& j, const char* name, V (&dst)[N]) {
   ASSERT_EQ(j.at(name).size(), N) << name;
-  for (std::size_t i = 0; i < N; ++i) dst[i] = j.at(name)[i].get<V>();
+  for (std::size_t i = 0; i < N; ++i)
+    dst[i] = j.at(name)[i].get<V>();
 }
 
 // A sample as the Fast DDS tool decoded and printed it.
@@ -79,7 +80,8 @@ msg::AircraftStateInterop from_json(const nlohmann::json& j) {
   read_array(j, "euler_rad", s.euler_rad);
   read_array(j, "body_rates_radps", s.body_rates_radps);
   read_array(j, "acceleration_body_mps2", s.acceleration_body_mps2);
-  for (std::size_t i = 0; i < 4; ++i) s.controls_pct[i] = static_cast<float>(j.at("controls_pct")[i].get<double>());
+  for (std::size_t i = 0; i < 4; ++i)
+    s.controls_pct[i] = static_cast<float>(j.at("controls_pct")[i].get<double>());
   s.rotor_speed_radps = j.at("rotor_speed_radps").get<double>();
   s.main_rotor_thrust_N = j.at("main_rotor_thrust_N").get<double>();
   s.main_rotor_power_W = j.at("main_rotor_power_W").get<double>();
@@ -95,18 +97,20 @@ msg::AircraftStateInterop from_json(const nlohmann::json& j) {
 // A 2.5 s hover (0.5 s freeze, 2 s free flight): 25 steps due at 10 Hz.
 std::filesystem::path write_hover(const std::filesystem::path& dir) {
   const auto scenario = dir / "interop_hover.toml";
-  std::ofstream(scenario) << "name = \"interop_hover\"\ndescription = \"2.5 s hover for the interop profile\"\n"
-                          << "[aircraft]\ndata_dir = \"" << PILCFD_SOURCE_DIR << "/data/uh60a\"\nweight_lb = 16000\n"
-                          << "[environment]\naltitude_ft = 0\n[initial]\nspeed_kt = 0\nheight_ft = 200\n"
-                          << "heading_deg = 0\n[phases]\nfreeze_s = 0.5\nfree_flight_s = 2\n"
-                          << "[controller]\nmode = \"position_hold\"\n";
+  std::ofstream(scenario)
+      << "name = \"interop_hover\"\ndescription = \"2.5 s hover for the interop profile\"\n"
+      << "[aircraft]\ndata_dir = \"" << PILCFD_SOURCE_DIR << "/data/uh60a\"\nweight_lb = 16000\n"
+      << "[environment]\naltitude_ft = 0\n[initial]\nspeed_kt = 0\nheight_ft = 200\n"
+      << "heading_deg = 0\n[phases]\nfreeze_s = 0.5\nfree_flight_s = 2\n"
+      << "[controller]\nmode = \"position_hold\"\n";
   return scenario;
 }
 
 std::vector<msg::AircraftStateInterop> read_lines(const std::filesystem::path& f) {
   std::vector<msg::AircraftStateInterop> out;
   std::ifstream in(f);
-  for (std::string line; std::getline(in, line);) out.push_back(from_json(nlohmann::json::parse(line)));
+  for (std::string line; std::getline(in, line);)
+    out.push_back(from_json(nlohmann::json::parse(line)));
   return out;
 }
 
@@ -151,7 +155,8 @@ TEST_F(FastddsInterop, EveryFieldCrossesBothWays) {
   EXPECT_EQ(back.counters().lost, 0u);
   EXPECT_EQ(back.counters().rejected, 0u);
   ASSERT_EQ(tool.wait_exit(20s), 0) << tool.output();
-  EXPECT_NE(tool.output().find(std::to_string(k_count) + " samples on pilcfd_AircraftStateInterop"), std::string::npos)
+  EXPECT_NE(tool.output().find(std::to_string(k_count) + " samples on pilcfd_AircraftStateInterop"),
+            std::string::npos)
       << tool.output();
   EXPECT_NE(tool.output().find(" 0 lost"), std::string::npos) << tool.output();
   const auto decoded = read_lines(lines);
@@ -182,8 +187,9 @@ TEST_F(FastddsInterop, SimPublishesTheMirrorAtItsRate) {
   net::Participant p("fastdds_interop_test");
   net::Subscription<msg::AircraftState> states(p, net::QosProfile::StateHistory);
   std::map<std::pair<std::int64_t, int>, msg::AircraftState> by_time;  // (sim time, phase)
-  auto sim = test::with_messages(PILCFD_SIM, {"run", scenario.string(), "--out", (m_dir / "run").string(),
-                                              "--pace", "realtime", "--interop-rate-hz", "10", "--progress", "none"});
+  auto sim =
+      test::with_messages(PILCFD_SIM, {"run", scenario.string(), "--out", (m_dir / "run").string(), "--pace",
+                                       "realtime", "--interop-rate-hz", "10", "--progress", "none"});
   while (!sim.exited()) {
     states.wait(20ms);
     states.take([&](const msg::AircraftState& s) { by_time[{s.header.sim_time_ns, s.phase}] = s; });
@@ -210,7 +216,8 @@ TEST_F(FastddsInterop, SimPublishesTheMirrorAtItsRate) {
       EXPECT_EQ(d.sim_time_ns, 100'000'000LL * static_cast<std::int64_t>(d.sequence_number));
     }
     const auto it = by_time.find({d.sim_time_ns, d.phase});
-    if (it == by_time.end()) continue;  // a state the Cyclone reader had not yet discovered
+    if (it == by_time.end())
+      continue;  // a state the Cyclone reader had not yet discovered
     msg::AircraftStateInterop expected = net::interop_mirror(it->second);
     net::set_header(expected, net::header_of(d));  // the mirror's writer numbers its own samples
     EXPECT_TRUE(test::same(d, expected)) << "mirror at t = " << d.sim_time_ns << " ns differs from the state";
@@ -227,9 +234,9 @@ TEST_F(FastddsInterop, SimPublishesTheMirrorAtItsRate) {
 TEST_F(FastddsInterop, BadOptionsExitWithStatus2) {
   SKIP_WITHOUT_FASTDDS();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--count", "-1"}, "--count"},      {{"--domain", "231"}, "--domain"},
-      {{"--peer", "host"}, "--peer"},      {{"--timeout-s", "nan"}, "--timeout-s"},
-      {{"--bogus", "1"}, "--bogus"},       {{"--count"}, "--count"},
+      {{"--count", "-1"}, "--count"},          {{"--domain", "231"}, "--domain"},
+      {{"--peer", "host"}, "--peer"},          {{"--timeout-s", "nan"}, "--timeout-s"},
+      {{"--bogus", "1"}, "--bogus"},           {{"--count"}, "--count"},
       {{"--peer-range", "0"}, "--peer-range"},
   };
   for (const auto& [args, option] : cases) {
@@ -260,9 +267,9 @@ TEST_F(FastddsInterop, AcrossLabHostsInNamespaces) {
   }
   const auto scenario = write_hover(m_dir);
   const std::string lab = "i19fr" + std::to_string(getpid());
-  auto run = test::with_messages("/usr/bin/env",
-                                 {"PILCFD_LAB=" + lab, "bash", PILCFD_SOURCE_DIR "/deploy/lab/foreign_reader.sh",
-                                  PILCFD_BUILD_DIR, scenario.string(), (m_dir / "lab").string(), "10", "realtime"});
+  auto run = test::with_messages(
+      "/usr/bin/env", {"PILCFD_LAB=" + lab, "bash", PILCFD_SOURCE_DIR "/deploy/lab/foreign_reader.sh",
+                       PILCFD_BUILD_DIR, scenario.string(), (m_dir / "lab").string(), "10", "realtime"});
   ASSERT_EQ(run.wait_exit(120s), 0) << run.output();
   EXPECT_NE(run.output().find(" 0 lost"), std::string::npos) << run.output();
   const auto decoded = read_lines(m_dir / "lab" / "echo.jsonl");
@@ -273,14 +280,16 @@ TEST_F(FastddsInterop, AcrossLabHostsInNamespaces) {
   for (std::size_t i = 0; i < decoded.size(); ++i) {
     const std::uint64_t seq = first + i;
     EXPECT_EQ(decoded[i].sequence_number, seq);
-    EXPECT_EQ(decoded[i].sim_time_ns, 100'000'000LL * static_cast<std::int64_t>(std::min<std::uint64_t>(seq, 25)));
-    EXPECT_EQ(decoded[i].phase, seq <= 5    ? pilcfd_msg_INTEROP_PHASE_FREEZE
+    EXPECT_EQ(decoded[i].sim_time_ns,
+              100'000'000LL * static_cast<std::int64_t>(std::min<std::uint64_t>(seq, 25)));
+    EXPECT_EQ(decoded[i].phase, seq <= 5   ? pilcfd_msg_INTEROP_PHASE_FREEZE
                                 : seq < 26 ? pilcfd_msg_INTEROP_PHASE_FREE_FLIGHT
                                            : pilcfd_msg_INTEROP_PHASE_ENDED)
         << "sample " << seq;
   }
   // No namespace of this lab is left.
-  EXPECT_NE(std::system(("ip netns list | grep -q '^" + lab + "-'").c_str()), 0) << "lab " << lab << " left behind";
+  EXPECT_NE(std::system(("ip netns list | grep -q '^" + lab + "-'").c_str()), 0)
+      << "lab " << lab << " left behind";
 }
 
 // The known failure the profile exists for: Cyclone writes the project's
@@ -326,14 +335,17 @@ TEST_F(FastddsInterop, WhyTheProfileExists) {
     unsigned long long seq = 0;
     unsigned id = 0;
     double north = 0;
-    if (std::sscanf(l.c_str(), "appendable sample sequence %llu aircraft_id %u north_m %lf", &seq, &id, &north) == 3 &&
+    if (std::sscanf(l.c_str(), "appendable sample sequence %llu aircraft_id %u north_m %lf", &seq, &id,
+                    &north) == 3 &&
         seq >= 1 && seq <= k_count) {
-      decoded_as_sent += (id == sent[seq - 1].aircraft_id && north == sent[seq - 1].position_ned_m[0]) ? 1 : 0;
+      decoded_as_sent +=
+          (id == sent[seq - 1].aircraft_id && north == sent[seq - 1].position_ned_m[0]) ? 1 : 0;
     }
   }
   EXPECT_EQ(decoded_as_sent, 0u) << probe.output();
-  std::cerr << "Fast DDS and the @appendable AircraftState: writer " << (state_matched ? "matched" : "not matched")
-            << "; " << probe.line_starting("appendable matched") << "\n";
+  std::cerr << "Fast DDS and the @appendable AircraftState: writer "
+            << (state_matched ? "matched" : "not matched") << "; "
+            << probe.line_starting("appendable matched") << "\n";
 #else
   GTEST_SKIP() << "fastdds_appendable_probe is not built";
 #endif
