@@ -7,8 +7,9 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
-  # DDS (C API) and its IDL compiler
-  cyclonedds-dev cyclonedds-tools
+  # DDS (C API) and its IDL compiler; openssl makes the lab's DDS Security CA, identities and
+  # signed documents (deploy/security/make-lab-ca.sh)
+  cyclonedds-dev cyclonedds-tools openssl
   # MPI and the numerics stack
   libopenmpi-dev openmpi-bin libeigen3-dev libnanoflann-dev libhypre-dev
   libhdf5-dev
