@@ -33,8 +33,17 @@ udp::endpoint parse_udp_endpoint(const std::string& host_port) {
   return {addr, static_cast<unsigned short>(port)};
 }
 
+namespace {
+udp::endpoint sender_local_endpoint(const udp::endpoint& destination) {
+  if (destination.address().is_loopback()) {
+    return {asio::ip::address_v4::loopback(), 0};
+  }
+  return {udp::v4(), 0};
+}
+}  // namespace
+
 UdpSender::UdpSender(asio::io_context& io, udp::endpoint destination)
-    : m_socket(io, udp::endpoint(udp::v4(), 0)), m_destination(destination) {}
+    : m_socket(io, sender_local_endpoint(destination)), m_destination(destination) {}
 
 bool UdpSender::send(std::span<const std::uint8_t> datagram) {
   boost::system::error_code err;

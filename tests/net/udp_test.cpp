@@ -22,6 +22,18 @@ TEST(Udp, ParsesEndpointsAndRefusesMalformedOnes) {
   EXPECT_THROW(net::parse_udp_endpoint("fgfs-host:5500"), std::invalid_argument);
 }
 
+// The loopback default opens no port beyond 127.0.0.1: an image-generator output to a
+// loopback destination sends from a socket bound to 127.0.0.1; only a destination on
+// another host (configured) gets a socket bound to any address.
+TEST(Udp, SenderToLoopbackBindsLoopbackOnly) {
+  boost::asio::io_context io;
+  net::UdpSender local(io, net::parse_udp_endpoint("127.0.0.1:5500"));
+  EXPECT_EQ(local.local_endpoint().address().to_string(), "127.0.0.1");
+  EXPECT_NE(local.local_endpoint().port(), 0);
+  net::UdpSender remote(io, net::parse_udp_endpoint("10.210.0.2:5500"));  // made, nothing sent
+  EXPECT_TRUE(remote.local_endpoint().address().is_unspecified());
+}
+
 TEST(Udp, DatagramsArriveInOrderWithOneReceiveOutstanding) {
   boost::asio::io_context io;
   std::vector<std::vector<std::uint8_t>> got;

@@ -20,6 +20,9 @@ boost::asio::ip::udp::endpoint parse_udp_endpoint(const std::string& host_port);
 
 class UdpSender {
  public:
+  // The socket is bound to 127.0.0.1 (an ephemeral port) when the destination is a loopback
+  // address, so that a loopback set-up opens no port on another interface; to any address
+  // otherwise (the route picks the interface that reaches the destination).
   UdpSender(boost::asio::io_context& io, boost::asio::ip::udp::endpoint destination);
   // Sends one datagram synchronously (UDP sends do not block on loopback or a
   // LAN in practice); returns false and counts an error instead of throwing
@@ -28,6 +31,7 @@ class UdpSender {
   std::uint64_t sent() const { return m_sent; }
   std::uint64_t errors() const { return m_errors; }
   const boost::asio::ip::udp::endpoint& destination() const { return m_destination; }
+  boost::asio::ip::udp::endpoint local_endpoint() const { return m_socket.local_endpoint(); }
 
  private:
   boost::asio::ip::udp::socket m_socket;
