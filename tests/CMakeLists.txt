@@ -30,6 +30,8 @@ if(PILCFD_ENABLE_NET)
 endif()
 if(PILCFD_ENABLE_SIM)
   add_subdirectory(sim_server)
+  # DDS Security in the namespace lab: the sim and net/ peers.
+  add_subdirectory(security)
 endif()
 if(PILCFD_ENABLE_CFD)
   add_subdirectory(cfd_cluster)

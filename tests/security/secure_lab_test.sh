@@ -1,0 +1,173 @@
+#!/usr/bin/env bash
+# DDS Security across the namespace lab (docs/deploy.md, "Security"):
+#
+#   secure_lab_test.sh PILCFD_SIM SEC_PEER SOURCE_DIR
+#
+# A lab CA (deploy/security/make-lab-ca.sh) and a second, foreign one; the five-host lab
+# (deploy/lab/netns.sh) with secure configurations: pilcfd-sim (role sim) on the sim host,
+# a cockpit peer on the cockpit host, a monitor peer on the bridge host, the operator on the
+# sim host (its own participant, operator identity); node1 holds a participant with no
+# identity (the plain lab config), node2 one with a cockpit and an operator identity of the
+# foreign CA. pilcfd-sim flies piloted_hover in real time. Checked, in order:
+#   1. the allowed reads: the cockpit and the monitor read AircraftState, the monitor the
+#      sim's Telemetry; the outsiders (node1, node2) see no writer and no sample;
+#   2. the refused writes: the outsiders publish PilotInput and SimCommand CMD_STOP; a valid
+#      cockpit tries to publish SimCommand (Cyclone refuses it when the topic is made). The
+#      sim applies none of it (the monitor sees pilot_input_sequence 0 and inceptor_hold in
+#      every state, the sim's pilot_inputs_received stays 0) and keeps flying;
+#   3. the allowed writes: the cockpit's PilotInput reaches the sim (applied sequence > 0,
+#      counter > 0); the operator's CMD_STOP ends the run (exit status 4: stopped).
+# Exit 0 when all hold, 1 on a failed check, 77 (skip) where `ip netns` is not permitted.
+set -uo pipefail
+
+SIM="$1" PEER="$2" SRC="$3"
+NETNS="$SRC/deploy/lab/netns.sh"
+MAKE_CA="$SRC/deploy/security/make-lab-ca.sh"
+
+export PILCFD_LAB="i19sec-$$"
+probe="${PILCFD_LAB}-probe"
+if ! ip netns add "$probe" 2>/dev/null; then
+    echo "SKIP: ip netns is not permitted here (needs root); the secure lab test cannot run"
+    exit 77
+fi
+ip netns del "$probe"
+
+work="$(mktemp -d /tmp/pilcfd-secure-lab.XXXXXX)"
+sim_pid=""
+cleanup() {
+    [[ -n "$sim_pid" ]] && kill "$sim_pid" 2>/dev/null
+    "$NETNS" down
+    rm -rf "$work"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+failures=0
+check() {  # description, then a test expression
+    local what="$1"; shift
+    if "$@"; then echo "ok    $what"; else echo "FAIL  $what"; failures=$((failures + 1)); fi
+}
+# The value of key=VALUE in a peer's result line.
+field() { sed -n "s/.*\b$2=\([^ ]*\).*/\1/p" <<< "$1"; }
+
+"$MAKE_CA" "$work/ca" --days 2 > /dev/null || { echo "make-lab-ca.sh failed"; exit 1; }
+"$MAKE_CA" "$work/foreign" --days 2 --roles cockpit,operator > /dev/null || { echo "make-lab-ca.sh (foreign) failed"; exit 1; }
+
+"$NETNS" up || { echo "netns.sh up failed"; exit 1; }
+# One configuration per participant: HOST's lab config with ROLE's <Security> (or none).
+config() {  # name host ca_dir|"" role
+    local xml=""
+    [[ -n "$3" ]] && xml="$3/security-$4.xml"
+    local out
+    out="$(PILCFD_LAB_SECURITY_XML="$xml" "$NETNS" dds-config "$2")" || exit 1
+    cp "$out" "$work/$1.xml"
+}
+config sim sim "$work/ca" sim
+config operator sim "$work/ca" operator
+config cockpit cockpit "$work/ca" cockpit
+config monitor bridge "$work/ca" monitor
+config intruder node1 "" ""
+config foreign_cockpit node2 "$work/foreign" cockpit
+config foreign_operator node2 "$work/foreign" operator
+
+# on NAME HOST CMD...: runs CMD in HOST with NAME's configuration; a fresh domain per run.
+domain=$(( 1 + $$ % 200 ))
+on() {
+    local name="$1" host="$2"; shift 2
+    CYCLONEDDS_URI="file://$work/$name.xml" PILCFD_DDS_DOMAIN=$domain timeout 60 "$NETNS" exec "$host" "$@"
+}
+
+# The sim directly under timeout (not in a subshell), so that $! is what cleanup kills.
+CYCLONEDDS_URI="file://$work/sim.xml" PILCFD_DDS_DOMAIN=$domain timeout 150 "$NETNS" exec sim \
+    "$SIM" run "$SRC/scenarios/piloted_hover.toml" --pace realtime --out "$work/run" > "$work/sim.log" 2>&1 &
+sim_pid=$!
+
+# start_watch FILE SECONDS: the monitor watches for SECONDS once it matched the sim's
+# AircraftState writer (the secure handshake of a new participant takes a second or two);
+# returns when its window has started.
+start_watch() {
+    on monitor bridge "$PEER" watch "$2" 30 > "$1" 2>&1 &
+    m=$!
+    for i in $(seq 400); do
+        grep -q '^watching' "$1" && return 0
+        kill -0 $m 2>/dev/null || break
+        sleep 0.1
+    done
+    echo "the monitor did not match the sim's AircraftState writer"; cat "$1"; exit 1
+}
+
+# 1. Reads.
+start_watch "$work/monitor1" 4
+on intruder node1 "$PEER" watch 4 > "$work/intruder1" 2>&1 &
+i1=$!
+on foreign_cockpit node2 "$PEER" watch 4 > "$work/foreign1" 2>&1 &
+f1=$!
+r_cockpit="$(on cockpit cockpit "$PEER" watch 4 30 2>&1 | tail -1)"
+wait $m $i1 $f1
+r_monitor="$(tail -1 "$work/monitor1")"; r_intruder="$(tail -1 "$work/intruder1")"; r_foreign="$(tail -1 "$work/foreign1")"
+echo "cockpit:  $r_cockpit"; echo "monitor:  $r_monitor"; echo "intruder: $r_intruder"; echo "foreign:  $r_foreign"
+# The peers take every 20 ms from a keep-last-1 reader of the 100 Hz stream: at most 50 a second.
+check "cockpit reads AircraftState (>= 150 states in 4 s)" test "$(field "$r_cockpit" states)" -ge 150
+check "monitor reads AircraftState (>= 150 states in 4 s)" test "$(field "$r_monitor" states)" -ge 150
+check "monitor reads the sim's Telemetry (pilot_inputs_received 0 so far)" test "$(field "$r_monitor" sim_pilot_inputs)" = 0
+check "no-identity participant: no AircraftState writer matched" test "$(field "$r_intruder" state_writers)" = 0
+check "no-identity participant: no AircraftState sample" test "$(field "$r_intruder" states)" = 0
+check "foreign-CA participant: no AircraftState writer matched" test "$(field "$r_foreign" state_writers)" = 0
+check "foreign-CA participant: no AircraftState sample" test "$(field "$r_foreign" states)" = 0
+
+# 2. Refused writes, watched by the monitor.
+start_watch "$work/monitor2" 6
+on intruder node1 "$PEER" inject 5 > "$work/intruder2" 2>&1 &
+i2=$!
+on foreign_cockpit node2 "$PEER" inject 5 > "$work/foreign2" 2>&1 &
+f2=$!
+on foreign_operator node2 "$PEER" command stop 4 > "$work/foreign3" 2>&1 &
+f3=$!
+r_cockpit_cmd="$(on cockpit cockpit "$PEER" command stop 4 2>&1)"
+wait $m $i2 $f2 $f3
+r_monitor="$(tail -1 "$work/monitor2")"; r_intruder="$(tail -1 "$work/intruder2")"
+r_foreign="$(tail -1 "$work/foreign2")"; r_foreign_op="$(tail -1 "$work/foreign3")"
+echo "monitor:          $r_monitor"; echo "intruder:         $r_intruder"; echo "foreign cockpit:  $r_foreign"
+echo "foreign operator: $r_foreign_op"; echo "cockpit command:  $r_cockpit_cmd"
+check "no-identity participant wrote PilotInput (locally) and no reader matched" \
+    test "$(field "$r_intruder" pilot_written)" -gt 0 -a "$(field "$r_intruder" pilot_readers)" = 0
+check "no-identity participant wrote CMD_STOP and no reader matched" \
+    test "$(field "$r_intruder" commands_written)" -gt 0 -a "$(field "$r_intruder" command_readers)" = 0
+check "foreign-CA cockpit: no PilotInput reader matched" test "$(field "$r_foreign" pilot_readers)" = 0
+check "foreign-CA operator: no SimCommand reader matched" test "$(field "$r_foreign_op" command_readers)" = 0
+check "valid cockpit: SimCommand refused by Cyclone" grep -q "command_writer=refused" <<< "$r_cockpit_cmd"
+check "the sim applied no injected PilotInput (sequence 0, every state on hold)" \
+    test "$(field "$r_monitor" max_pilot_sequence)" = 0 -a "$(field "$r_monitor" holds)" = "$(field "$r_monitor" states)"
+check "the monitor watched the sim throughout (>= 225 states in 6 s)" test "$(field "$r_monitor" states)" -ge 225
+check "the sim received no PilotInput (its pilot_inputs_received)" test "$(field "$r_monitor" sim_pilot_inputs)" = 0
+check "the sim is still flying after the injected CMD_STOPs" kill -0 "$sim_pid"
+
+# 3. Allowed writes.
+start_watch "$work/monitor3" 5
+r_pilot="$(on cockpit cockpit "$PEER" pilot 4 2>&1)"
+wait $m
+r_monitor="$(tail -1 "$work/monitor3")"
+echo "cockpit pilot: $r_pilot"; echo "monitor:       $r_monitor"
+check "the cockpit's PilotInput is applied by the sim (sequence > 0, seen by the cockpit)" \
+    test "$(field "$r_pilot" max_pilot_sequence)" -gt 0
+check "the monitor sees the sim apply it" test "$(field "$r_monitor" max_pilot_sequence)" -gt 0
+check "the sim's pilot_inputs_received counts it (> 50 of 200 sent)" test "$(field "$r_monitor" sim_pilot_inputs)" -gt 50
+
+r_op="$(on operator sim "$PEER" command stop 10 2>&1)"
+echo "operator: $r_op"
+check "operator: SimCommand writer made and matched a reader" test "$(field "$r_op" matched_in_time)" = 1
+sim_rc=124
+for i in $(seq 150); do
+    if ! kill -0 "$sim_pid" 2>/dev/null; then wait "$sim_pid"; sim_rc=$?; break; fi
+    sleep 0.1
+done
+sim_pid=""
+check "the operator's CMD_STOP ends the run (exit 4, stopped; got $sim_rc)" test "$sim_rc" = 4
+check "the sim says why it stopped" grep -q "sec_peer" "$work/run/summary.json"
+
+if [[ $failures -gt 0 ]]; then
+    echo "--- sim log"; tail -20 "$work/sim.log"
+    echo "$failures check(s) failed"
+    exit 1
+fi
+echo "all checks passed"
