@@ -16,7 +16,11 @@
 #      sim applies none of it (the monitor sees pilot_input_sequence 0 and inceptor_hold in
 #      every state, the sim's pilot_inputs_received stays 0) and keeps flying;
 #   3. the allowed writes: the cockpit's PilotInput reaches the sim (applied sequence > 0,
-#      counter > 0); the operator's CMD_STOP ends the run (exit status 4: stopped).
+#      counter > 0); the operator's CMD_STOP ends the run (exit status 4: stopped);
+#   4. the loopback default stays local: a second pilcfd-sim on the sim host without
+#      CYCLONEDDS_URI (the embedded loopback configuration; Cyclone 0.10.2 still binds its
+#      unicast sockets to every address) matches no reader or writer of a participant on
+#      node1 that names the sim host as a peer, and is not stopped by its CMD_STOP.
 # Exit 0 when all hold, 1 on a failed check, 77 (skip) where `ip netns` is not permitted.
 set -uo pipefail
 
@@ -164,6 +168,20 @@ done
 sim_pid=""
 check "the operator's CMD_STOP ends the run (exit 4, stopped; got $sim_rc)" test "$sim_rc" = 4
 check "the sim says why it stopped" grep -q "sec_peer" "$work/run/summary.json"
+
+# 4. The loopback default.
+env -u CYCLONEDDS_URI PILCFD_DDS_DOMAIN=$domain timeout 60 "$NETNS" exec sim \
+    "$SIM" run "$SRC/scenarios/piloted_hover.toml" --pace realtime --out "$work/run_loopback" \
+    > "$work/sim_loopback.log" 2>&1 &
+sim_pid=$!
+sleep 2
+r_intruder="$(on intruder node1 "$PEER" inject 5 2>&1 | tail -1)"
+echo "intruder vs loopback sim: $r_intruder"
+check "loopback sim: no AircraftState writer matched on node1" test "$(field "$r_intruder" state_writers)" = 0
+check "loopback sim: no PilotInput / SimCommand reader matched from node1" \
+    test "$(field "$r_intruder" pilot_readers)" = 0 -a "$(field "$r_intruder" command_readers)" = 0
+check "loopback sim: still flying after node1's CMD_STOPs" kill -0 "$sim_pid"
+kill "$sim_pid" 2>/dev/null; wait "$sim_pid" 2>/dev/null; sim_pid=""
 
 if [[ $failures -gt 0 ]]; then
     echo "--- sim log"; tail -20 "$work/sim.log"
