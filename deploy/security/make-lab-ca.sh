@@ -45,7 +45,9 @@ while [[ $# -gt 0 ]]; do
     esac
 done
 [[ -n "$out" ]] || die "usage: make-lab-ca.sh OUT_DIR [--days N] [--roles r1,r2,...] [--force]"
-[[ "$days" =~ ^[0-9]+$ ]] && (( days >= 1 && days <= 3650 )) || die "--days '$days': a whole number of days in [1, 3650]"
+if ! [[ "$days" =~ ^[0-9]+$ ]] || (( days < 1 || days > 3650 )); then
+    die "--days '$days': a whole number of days in [1, 3650]"
+fi
 command -v openssl >/dev/null || die "openssl not found (deploy/install-deps.sh installs it)"
 
 roles=()

@@ -92,7 +92,7 @@ sim_pid=$!
 start_watch() {
     on monitor bridge "$PEER" watch "$2" 30 > "$1" 2>&1 &
     m=$!
-    for i in $(seq 400); do
+    for _ in $(seq 400); do
         grep -q '^watching' "$1" && return 0
         kill -0 $m 2>/dev/null || break
         sleep 0.1
@@ -161,7 +161,7 @@ r_op="$(on operator sim "$PEER" command stop 10 2>&1)"
 echo "operator: $r_op"
 check "operator: SimCommand writer made and matched a reader" test "$(field "$r_op" matched_in_time)" = 1
 sim_rc=124
-for i in $(seq 150); do
+for _ in $(seq 150); do
     if ! kill -0 "$sim_pid" 2>/dev/null; then wait "$sim_pid"; sim_rc=$?; break; fi
     sleep 0.1
 done
