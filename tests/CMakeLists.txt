@@ -30,14 +30,16 @@ if(PILCFD_ENABLE_NET)
 endif()
 if(PILCFD_ENABLE_SIM)
   add_subdirectory(sim_server)
-  # DDS Security in the namespace lab: the sim and net/ peers.
-  add_subdirectory(security)
 endif()
 if(PILCFD_ENABLE_CFD)
   add_subdirectory(cfd_cluster)
 endif()
 if(PILCFD_ENABLE_COCKPIT)
   add_subdirectory(cockpit_bridge)
+endif()
+# DDS Security in the namespace lab: the sim, the monitor, the cockpit and net/ peers.
+if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_COCKPIT)
+  add_subdirectory(security)
 endif()
 # Reference outputs of the whole product (needs every component).
 if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_COCKPIT)

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # DDS Security across the namespace lab (docs/deploy.md, "Security"):
 #
-#   secure_lab_test.sh PILCFD_SIM SEC_PEER SOURCE_DIR
+#   secure_lab_test.sh PILCFD_SIM SEC_PEER SOURCE_DIR PILCFD_MONITOR PILCFD_COCKPIT
 #
 # A lab CA (deploy/security/make-lab-ca.sh) and a second, foreign one; the five-host lab
 # (deploy/lab/netns.sh) with secure configurations: pilcfd-sim (role sim) on the sim host,
 # a cockpit peer on the cockpit host, a monitor peer on the bridge host, the operator on the
 # sim host (its own participant, operator identity); node1 holds a participant with no
 # identity (the plain lab config), node2 one with a cockpit and an operator identity of the
-# foreign CA. pilcfd-sim flies piloted_hover in real time. Checked, in order:
+# foreign CA. pilcfd-sim flies piloted_hover in real time; pilcfd-monitor (role monitor)
+# watches from the bridge host throughout and pilcfd-cockpit (role cockpit) flies a pilot
+# script at the end. Checked, in order:
 #   1. the allowed reads: the cockpit and the monitor read AircraftState, the monitor the
 #      sim's Telemetry; the outsiders (node1, node2) see no writer and no sample;
 #   2. the refused writes: the outsiders publish PilotInput and SimCommand CMD_STOP; a valid
@@ -16,7 +18,9 @@
 #      sim applies none of it (the monitor sees pilot_input_sequence 0 and inceptor_hold in
 #      every state, the sim's pilot_inputs_received stays 0) and keeps flying;
 #   3. the allowed writes: the cockpit's PilotInput reaches the sim (applied sequence > 0,
-#      counter > 0); the operator's CMD_STOP ends the run (exit status 4: stopped);
+#      counter > 0), from the peer and from pilcfd-cockpit; the operator's CMD_STOP ends the
+#      run (exit status 4: stopped) and the monitor (exit 0), whose monitor.json counts the
+#      states, the pilot inputs and the commands it read;
 #   4. the loopback default stays local: a second pilcfd-sim on the sim host without
 #      CYCLONEDDS_URI (the embedded loopback configuration; Cyclone 0.10.2 still binds its
 #      unicast sockets to every address) matches no reader or writer of a participant on
@@ -24,7 +28,7 @@
 # Exit 0 when all hold, 1 on a failed check, 77 (skip) where `ip netns` is not permitted.
 set -uo pipefail
 
-SIM="$1" PEER="$2" SRC="$3"
+SIM="$1" PEER="$2" SRC="$3" MONITOR="$4" COCKPIT="$5"
 NETNS="$SRC/deploy/lab/netns.sh"
 MAKE_CA="$SRC/deploy/security/make-lab-ca.sh"
 
@@ -38,8 +42,10 @@ ip netns del "$probe"
 
 work="$(mktemp -d /tmp/pilcfd-secure-lab.XXXXXX)"
 sim_pid=""
+monitor_pid=""
 cleanup() {
     [[ -n "$sim_pid" ]] && kill "$sim_pid" 2>/dev/null
+    [[ -n "$monitor_pid" ]] && kill "$monitor_pid" 2>/dev/null
     "$NETNS" down
     rm -rf "$work"
 }
@@ -85,6 +91,9 @@ on() {
 CYCLONEDDS_URI="file://$work/sim.xml" PILCFD_DDS_DOMAIN=$domain timeout 150 "$NETNS" exec sim \
     "$SIM" run "$SRC/scenarios/piloted_hover.toml" --pace realtime --out "$work/run" > "$work/sim.log" 2>&1 &
 sim_pid=$!
+CYCLONEDDS_URI="file://$work/monitor.xml" PILCFD_DDS_DOMAIN=$domain timeout 150 "$NETNS" exec bridge \
+    "$MONITOR" --quiet --exit-on-end --json-summary "$work/monitor.json" > "$work/monitor.log" 2>&1 &
+monitor_pid=$!
 
 # start_watch FILE SECONDS: the monitor watches for SECONDS once it matched the sim's
 # AircraftState writer (the secure handshake of a new participant takes a second or two);
@@ -157,6 +166,15 @@ check "the cockpit's PilotInput is applied by the sim (sequence > 0, seen by the
 check "the monitor sees the sim apply it" test "$(field "$r_monitor" max_pilot_sequence)" -gt 0
 check "the sim's pilot_inputs_received counts it (> 50 of 200 sent)" test "$(field "$r_monitor" sim_pilot_inputs)" -gt 50
 
+on cockpit cockpit "$COCKPIT" --pilot-script "$SRC/bench/piloted_hover_pilot.csv" --duration-s 4 \
+    > "$work/cockpit.log" 2>&1
+cockpit_rc=$?
+r_cockpit_prog="$(grep 'stopped after' "$work/cockpit.log")"
+echo "pilcfd-cockpit: $r_cockpit_prog"
+cockpit_states="$(sed -n 's/.* \([0-9]*\) states.*/\1/p' <<< "$r_cockpit_prog")"
+check "pilcfd-cockpit ran with its identity (exit 0) and read AircraftState (>= 100 states)" \
+    test "$cockpit_rc" = 0 -a "${cockpit_states:-0}" -ge 100
+
 r_op="$(on operator sim "$PEER" command stop 10 2>&1)"
 echo "operator: $r_op"
 check "operator: SimCommand writer made and matched a reader" test "$(field "$r_op" matched_in_time)" = 1
@@ -168,6 +186,25 @@ done
 sim_pid=""
 check "the operator's CMD_STOP ends the run (exit 4, stopped; got $sim_rc)" test "$sim_rc" = 4
 check "the sim says why it stopped" grep -q "sec_peer" "$work/run/summary.json"
+monitor_rc=124
+for _ in $(seq 100); do
+    if ! kill -0 "$monitor_pid" 2>/dev/null; then wait "$monitor_pid"; monitor_rc=$?; break; fi
+    sleep 0.1
+done
+monitor_pid=""
+check "pilcfd-monitor ends on the run's end (exit 0; got $monitor_rc)" test "$monitor_rc" = 0
+# What the monitor read: states, the pilot inputs of the peer and of pilcfd-cockpit (>= 200 of
+# them), the operator's and the sim's CMD_STOP; it holds no PilotInput from anyone else.
+r_mon_json="$(/usr/bin/python3 -c '
+import json, sys
+t = json.load(open(sys.argv[1]))["topics"]
+print(" ".join("%s=%s" % (k, t[k]["received"]) for k in ("AircraftState", "PilotInput", "SimCommand", "Telemetry")))
+' "$work/monitor.json" 2>&1)"
+echo "pilcfd-monitor read: $r_mon_json"
+check "pilcfd-monitor read AircraftState (>= 1000)" test "$(field "$r_mon_json" AircraftState)" -ge 1000
+check "pilcfd-monitor read the cockpits' PilotInput (>= 200)" test "$(field "$r_mon_json" PilotInput)" -ge 200
+check "pilcfd-monitor read SimCommand (the operator's, the sim's)" test "$(field "$r_mon_json" SimCommand)" -ge 2
+check "pilcfd-monitor read Telemetry" test "$(field "$r_mon_json" Telemetry)" -ge 5
 
 # 4. The loopback default.
 env -u CYCLONEDDS_URI PILCFD_DDS_DOMAIN=$domain timeout 60 "$NETNS" exec sim \
