@@ -19,7 +19,7 @@
 #      every state, the sim's pilot_inputs_received stays 0) and keeps flying;
 #   3. the allowed writes: the cockpit's PilotInput reaches the sim (applied sequence > 0,
 #      counter > 0), from the peer and from pilcfd-cockpit; the operator's CMD_STOP ends the
-#      run (exit status 4: stopped) and the monitor (exit 0), whose monitor.json counts the
+#      run (exit status 4: stopped) and the monitor's (exit 0), whose monitor.json counts the
 #      states, the pilot inputs and the commands it read;
 #   4. the loopback default stays local: a second pilcfd-sim on the sim host without
 #      CYCLONEDDS_URI (the embedded loopback configuration; Cyclone 0.10.2 still binds its
@@ -194,7 +194,7 @@ done
 monitor_pid=""
 check "pilcfd-monitor ends on the run's end (exit 0; got $monitor_rc)" test "$monitor_rc" = 0
 # What the monitor read: states, the pilot inputs of the peer and of pilcfd-cockpit (>= 200 of
-# them), the operator's and the sim's CMD_STOP; it holds no PilotInput from anyone else.
+# them), the commands.
 r_mon_json="$(/usr/bin/python3 -c '
 import json, sys
 t = json.load(open(sys.argv[1]))["topics"]
@@ -203,7 +203,10 @@ print(" ".join("%s=%s" % (k, t[k]["received"]) for k in ("AircraftState", "Pilot
 echo "pilcfd-monitor read: $r_mon_json"
 check "pilcfd-monitor read AircraftState (>= 1000)" test "$(field "$r_mon_json" AircraftState)" -ge 1000
 check "pilcfd-monitor read the cockpits' PilotInput (>= 200)" test "$(field "$r_mon_json" PilotInput)" -ge 200
-check "pilcfd-monitor read SimCommand (the operator's, the sim's)" test "$(field "$r_mon_json" SimCommand)" -ge 2
+# It ends 0.5 s after the first CMD_STOP it reads (the operator's, or the sim's that follows it).
+check "pilcfd-monitor read SimCommand" test "$(field "$r_mon_json" SimCommand)" -ge 1
+check "pilcfd-monitor ended on the operator's CMD_STOP (its exit_reason)" \
+    grep -q '"exit_reason": "SimCommand CMD_STOP for \* (.*sec_peer)"' "$work/monitor.json"
 check "pilcfd-monitor read Telemetry" test "$(field "$r_mon_json" Telemetry)" -ge 5
 
 # 4. The loopback default.
