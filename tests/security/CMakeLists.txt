@@ -12,3 +12,8 @@ set_tests_properties(security.secure_lab PROPERTIES
   LABELS functional TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 pilcfd_add_gtest(NAME test_security_config SOURCES security_config_test.cpp LIBS pilcfd::net LABELS functional)
+
+# The grants as Cyclone enforces them, role by role, on loopback (no root needed).
+add_test(NAME security.grants
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/grants_test.sh $<TARGET_FILE:sec_peer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(security.grants PROPERTIES LABELS functional TIMEOUT 120)

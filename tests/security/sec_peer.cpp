@@ -12,6 +12,9 @@
 //                                     PilotInput at 50 Hz and SimCommand CMD_STOP to "*"
 //   sec_peer command <kind> <seconds> publish one SimCommand (run, pause, stop) to "*" once a
 //                                     reader matched (or after <seconds>), then linger 1 s
+//   sec_peer grants                   try a writer and a reader of each of the six topics, each
+//                                     on a topic of its own, and report which Cyclone allowed:
+//                                     "pub=T1,T2 sub=T3,..." (topic names without "pilcfd_")
 // Each writer or reader that Cyclone refuses is reported as "<name>=refused" (with the call
 // and return code) and the mode goes on with what it has. Prints one "key=value ..." line;
 // exit 0, or 2 on an error (message on stderr).
@@ -100,7 +103,42 @@ struct Watch {
   }
 };
 
+// Whether Cyclone lets this participant make a writer (or a reader) of T. Each attempt
+// has its own participant, so that a topic made for one attempt does not count for the next.
+template <class T, bool Write>
+bool allowed(const net::Clock& clock) {
+  net::Participant p(std::string("pilcfd-sec-peer-grants-") + net::TopicTraits<T>::name);
+  std::ostringstream ignored;
+  if constexpr (Write) {
+    return static_cast<bool>(try_create<T, net::Writer<T>>(ignored, "writer", p, clock));
+  } else {
+    return static_cast<bool>(try_create<T, net::Reader<T>>(ignored, "reader", p));
+  }
+}
+
+template <class T>
+void grants_of(const net::Clock& clock, std::string& pub, std::string& sub) {
+  std::string name = net::TopicTraits<T>::name;
+  name = name.substr(name.find('_') + 1);
+  if (allowed<T, true>(clock)) pub += (pub.empty() ? "" : ",") + name;
+  if (allowed<T, false>(clock)) sub += (sub.empty() ? "" : ",") + name;
+}
+
+int grants() {
+  net::SteadyClock clock;
+  std::string pub, sub;
+  grants_of<msg::PilotInput>(clock, pub, sub);
+  grants_of<msg::AircraftState>(clock, pub, sub);
+  grants_of<msg::RotorSources>(clock, pub, sub);
+  grants_of<msg::FlowSamples>(clock, pub, sub);
+  grants_of<msg::Telemetry>(clock, pub, sub);
+  grants_of<msg::SimCommand>(clock, pub, sub);
+  std::cout << "pub=" << (pub.empty() ? "-" : pub) << " sub=" << (sub.empty() ? "-" : sub) << std::endl;
+  return 0;
+}
+
 int run(const std::string& mode, int argc, char** argv) {
+  if (mode == "grants") return grants();
   net::SteadyClock clock;
   net::Participant p("pilcfd-sec-peer-" + mode);
   std::ostringstream report;
@@ -145,7 +183,7 @@ int run(const std::string& mode, int argc, char** argv) {
   if (mode == "inject") {
     command = try_create<msg::SimCommand, net::Writer<msg::SimCommand>>(report, "command_writer", p, clock);
   } else if (mode != "watch" && mode != "pilot") {
-    throw std::invalid_argument("unknown mode \"" + mode + "\" (watch, pilot, inject, command)");
+    throw std::invalid_argument("unknown mode \"" + mode + "\" (watch, pilot, inject, command, grants)");
   }
 
   net::Deadline deadline(clock, seconds_of(seconds));
@@ -183,7 +221,8 @@ int run(const std::string& mode, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: sec_peer watch <seconds> [wait_s] | pilot|inject <seconds> | command <run|pause|stop> <seconds>\n";
+    std::cerr << "usage: sec_peer watch <seconds> [wait_s] | pilot|inject <seconds> | command <run|pause|stop> <seconds>"
+                 " | grants\n";
     return 2;
   }
   try {
