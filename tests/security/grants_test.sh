@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The grants of deploy/security/make-lab-ca.sh as Cyclone enforces them, on loopback (no
+# deploy/security/make-lab-ca.sh, and its grants as Cyclone enforces them, on loopback (no
 # namespaces, no root):
 #
 #   grants_test.sh SEC_PEER SOURCE_DIR
@@ -9,7 +9,10 @@
 # policy below: only the cockpit publishes PilotInput, only the sim AircraftState and
 # RotorSources, only the bridge FlowSamples, only the operator (and the sim, whose CMD_STOP
 # ends the other processes) SimCommand; the monitor only reads. Without security everything
-# is allowed (which shows the probe can see an allowed writer). Exit 0 or 1.
+# is allowed (which shows the probe can see an allowed writer). First, the script's own
+# promises: P-256 keys, certificates and grants with the validity it states, documents that
+# verify against the CA, a second run and bad options refused (exit 2) with nothing written.
+# Exit 0 or 1.
 set -uo pipefail
 
 PEER="$1" SRC="$2"
@@ -17,7 +20,35 @@ work="$(mktemp -d /tmp/pilcfd-grants.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 export PILCFD_DDS_DOMAIN=$(( 1 + $$ % 200 ))
 
-"$SRC/deploy/security/make-lab-ca.sh" "$work/ca" --days 1 > /dev/null || { echo "make-lab-ca.sh failed"; exit 1; }
+MAKE_CA="$SRC/deploy/security/make-lab-ca.sh"
+"$MAKE_CA" "$work/ca" --days 1 > /dev/null || { echo "make-lab-ca.sh failed"; exit 1; }
+
+failures=0
+check() {  # description, then a test command
+    local what="$1"; shift
+    if "$@"; then echo "ok    $what"; else echo "FAIL  $what"; failures=$((failures + 1)); fi
+}
+ca="$work/ca"
+check "identity keys are EC P-256" \
+    bash -c "openssl pkey -in '$ca/cockpit.key' -noout -text | grep -q 'ASN1 OID: prime256v1'"
+not_after="$(sed -n 's/^not_after  *\([^ ]*\) UTC/\1/p' "$ca/validity.txt")"
+cert_end="$(date -u -d "$(openssl x509 -in "$ca/sim.pem" -noout -enddate | cut -d= -f2)" +%Y-%m-%dT%H:%M:%S)"
+check "the certificate ends when validity.txt says ($not_after)" test "$cert_end" = "$not_after"
+check "the grant ends when validity.txt says" grep -q "<not_after>$not_after</not_after>" "$ca/permissions-sim.xml"
+check "the certificate is signed by the CA" bash -c "openssl verify -CAfile '$ca/ca.pem' '$ca/bridge.pem' > /dev/null"
+check "the governance verifies against the CA" \
+    bash -c "openssl smime -verify -in '$ca/governance.p7s' -CAfile '$ca/ca.pem' -out /dev/null 2> /dev/null"
+before="$(sha256sum "$ca/ca.pem")"
+"$MAKE_CA" "$ca" > /dev/null 2>&1
+rc=$?
+check "a second run into the same folder is refused (exit 2; got $rc)" test $rc = 2
+check "... and leaves the CA as it was" test "$(sha256sum "$ca/ca.pem")" = "$before"
+"$MAKE_CA" "$work/bad" --days 0 > /dev/null 2>&1
+rc=$?
+check "--days 0 is refused (exit 2; got $rc), nothing written" test $rc = 2 -a ! -e "$work/bad"
+"$MAKE_CA" "$work/bad" --roles sim,pilot > /dev/null 2>&1
+rc=$?
+check "an unknown role is refused (exit 2; got $rc), nothing written" test $rc = 2 -a ! -e "$work/bad"
 
 all="PilotInput,AircraftState,RotorSources,FlowSamples,Telemetry,SimCommand"
 declare -A expected=(
@@ -27,7 +58,6 @@ declare -A expected=(
     [monitor]="pub=- sub=$all"
     [operator]="pub=SimCommand sub=Telemetry"
 )
-failures=0
 expect() {  # name, expected line, config file ("" for none)
     local got
     if [[ -n "$3" ]]; then
@@ -50,7 +80,7 @@ for role in sim cockpit bridge monitor operator; do
 done
 expect "no security" "pub=$all sub=$all" ""
 if [[ $failures -gt 0 ]]; then
-    echo "$failures role(s) differ"
+    echo "$failures check(s) failed"
     exit 1
 fi
-echo "all grants as the policy says"
+echo "all checks passed"
