@@ -17,12 +17,13 @@ namespace {
 // Cyclone says why it refused a configuration (a security document it could not verify, a
 // key it does not support, a file it could not open) only in its log, and returns a bare
 // DDS_RETCODE_ERROR. While a domain or participant is made, its log goes through this sink:
-// every line still goes to stderr as before, and the error lines are kept for the
-// exception. Cyclone's log sink is process-wide, so lines of other domains in that window
-// pass through too (and are printed as ever).
+// every line is still printed on stderr (as "cyclonedds: ...", without Cyclone's time
+// stamp), and the error lines are kept for the exception. Cyclone's log sink is
+// process-wide: one capture at a time (creations in two threads wait for each other), and
+// lines of other domains in that window pass through too (printed as ever).
 class CycloneLogCapture {
  public:
-  CycloneLogCapture() { dds_set_log_sink(&CycloneLogCapture::sink, this); }
+  CycloneLogCapture() : m_one_at_a_time(s_mutex) { dds_set_log_sink(&CycloneLogCapture::sink, this); }
   ~CycloneLogCapture() { dds_set_log_sink(nullptr, nullptr); }  // back to Cyclone's default (stderr)
   CycloneLogCapture(const CycloneLogCapture&) = delete;
   CycloneLogCapture& operator=(const CycloneLogCapture&) = delete;
@@ -53,6 +54,8 @@ class CycloneLogCapture {
     c->m_errors.push_back(std::move(line));
   }
 
+  static inline std::mutex s_mutex;  // held by the capture in progress
+  std::lock_guard<std::mutex> m_one_at_a_time;
   mutable std::mutex m_mutex;
   std::vector<std::string> m_errors;
 };
