@@ -37,6 +37,10 @@ endif()
 if(PILCFD_ENABLE_COCKPIT)
   add_subdirectory(cockpit_bridge)
 endif()
+# DDS Security in the namespace lab: the sim, the monitor, the cockpit and net/ peers.
+if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_COCKPIT)
+  add_subdirectory(security)
+endif()
 # Reference outputs of the whole product (needs every component).
 if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_COCKPIT)
   add_subdirectory(regression)
