@@ -5,7 +5,7 @@
 # by pilcfd-sim itself), and toml++ for the warm start's cache key (the
 # CFD-owned tables as the reader sees them, warm_start.hpp) and for the
 # envelope's derived case and scenario files.
-add_executable(pilcfd main.cpp children.cpp stopping.cpp sweep.cpp envelope.cpp warm_start.cpp)
+add_executable(pilcfd main.cpp children.cpp hosts.cpp stopping.cpp sweep.cpp envelope.cpp warm_start.cpp)
 target_link_libraries(pilcfd PRIVATE pilcfd::scenario pilcfd::cfd_config pilcfd::common CLI11::CLI11
   nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus pilcfd_warnings)
 # `pilcfd envelope` draws its polar with this script, found beside the

@@ -35,11 +35,13 @@ std::string relay_line(const std::string& prefix, const std::string& line, bool 
 }
 
 Child::Child(std::string name, std::vector<std::string> argv, const std::filesystem::path& log_file,
-             std::optional<std::string> echo_prefix, const std::vector<std::string>& env_extra)
+             std::optional<std::string> echo_prefix, const std::vector<std::string>& env_extra, bool hold_stdin)
     : m_name(std::move(name)), m_log(log_file), m_echo(std::move(echo_prefix)), m_terminal(progress::is_terminal(STDOUT_FILENO)) {
   if (!m_log) throw std::runtime_error(log_file.string() + ": cannot write the log");
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  int in_fds[2] = {-1, -1};
+  if (hold_stdin && pipe2(in_fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -58,6 +60,7 @@ Child::Child(std::string name, std::vector<std::string> argv, const std::filesys
     if (getppid() != parent) _exit(127);  // the launcher died before prctl
     dup2(fds[1], STDOUT_FILENO);
     dup2(fds[1], STDERR_FILENO);
+    if (in_fds[0] >= 0) dup2(in_fds[0], STDIN_FILENO);
     execvpe(args[0], args.data(), env.data());
     const std::string msg = std::string("pilcfd: cannot start ") + args[0] + ": " + std::strerror(errno) + "\n";
     (void)!write(STDERR_FILENO, msg.data(), msg.size());
@@ -66,6 +69,9 @@ Child::Child(std::string name, std::vector<std::string> argv, const std::filesys
   setpgid(m_pid, m_pid);  // also here: no race with signal_group
   close(fds[1]);
   m_fd = fds[0];
+  if (in_fds[0] >= 0) close(in_fds[0]);
+  m_stdin_fd = in_fds[1];
+  m_hold_stdin = hold_stdin;
   m_started = std::chrono::steady_clock::now();
   m_log << "# " << m_name << " (pid " << m_pid << "):";
   for (const auto& a : argv) m_log << " " << a;
@@ -81,6 +87,7 @@ Child::~Child() {
     waitpid(m_pid, &st, 0);
   }
   if (m_fd >= 0) close(m_fd);
+  if (m_stdin_fd >= 0) close(m_stdin_fd);
 }
 
 void Child::line(const std::string& l) {
@@ -121,6 +128,8 @@ bool Child::reap() {
   rusage ru{};
   if (wait4(m_pid, &st, WNOHANG, &ru) != m_pid) return false;
   m_ended = true;
+  if (m_stdin_fd >= 0) close(m_stdin_fd);
+  m_stdin_fd = -1;
   m_status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   m_cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
             1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
@@ -136,8 +145,19 @@ std::string Child::status_text() const {
   return "exit status " + std::to_string(m_status);
 }
 
-void Child::signal_group(int sig) const {
-  if (m_pid > 0 && !m_ended) kill(-m_pid, sig);
+void Child::signal_group(int sig) {
+  if (m_pid <= 0 || m_ended) return;
+  // An agent that passes no signal (ssh, hold_stdin): a stop is its stdin
+  // closed, which stops the remote command (hosts.hpp); the agent ends
+  // when the command has. Only SIGKILL goes to the agent itself.
+  if (m_hold_stdin && sig != SIGKILL) {
+    if ((sig == SIGTERM || sig == SIGINT || sig == SIGHUP) && m_stdin_fd >= 0) {
+      close(m_stdin_fd);
+      m_stdin_fd = -1;
+    }
+    return;
+  }
+  kill(-m_pid, sig);
 }
 
 std::vector<pid_t> Child::stopped_members() const {

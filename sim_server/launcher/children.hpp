@@ -35,9 +35,13 @@ class Child {
  public:
   // Starts `argv` (argv[0] a path or a name on PATH) with `env_extra`
   // ("NAME=value") added to the environment. `echo_prefix`: copy its lines
-  // to stdout with this prefix (nullopt: log file only).
+  // to stdout with this prefix (nullopt: log file only). `hold_stdin`: its
+  // stdin is a pipe the launcher holds open until it ends (an agent such as
+  // ssh whose remote command stops when its stdin closes, hosts.hpp);
+  // otherwise it inherits the launcher's.
   Child(std::string name, std::vector<std::string> argv, const std::filesystem::path& log_file,
-        std::optional<std::string> echo_prefix, const std::vector<std::string>& env_extra = {});
+        std::optional<std::string> echo_prefix, const std::vector<std::string>& env_extra = {},
+        bool hold_stdin = false);
   ~Child();
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
@@ -55,8 +59,9 @@ class Child {
   std::string status_text() const;
   // User + system CPU seconds of the child and its waited-for descendants.
   double cpu_s() const { return m_cpu_s; }
-  // Sends `sig` to the child's process group.
-  void signal_group(int sig) const;
+  // Sends `sig` to the child's process group; with hold_stdin, SIGTERM,
+  // SIGINT and SIGHUP close its stdin instead, and only SIGKILL is sent.
+  void signal_group(int sig);
   // The members of the child's process group that are stopped (state T or
   // t in /proc: SIGSTOP, a debugger); empty once ended.
   std::vector<pid_t> stopped_members() const;
@@ -68,6 +73,8 @@ class Child {
   std::string m_name;
   pid_t m_pid = -1;
   int m_fd = -1;
+  int m_stdin_fd = -1;  // the write end of its stdin (hold_stdin)
+  bool m_hold_stdin = false;
   std::ofstream m_log;
   std::optional<std::string> m_echo;
   std::string m_buf;

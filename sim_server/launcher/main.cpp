@@ -1,6 +1,7 @@
 // pilcfd: one command for the local topology of a scenario (docs/launcher.md).
 //
 //   pilcfd run SCENARIO [--out DIR] [--overwrite] [--ranks N] [--pace P] [--monitor] [--no-plots] [--cfd-command CMD]
+//              [--hosts FILE]   (each process on its host of a lab: hosts.hpp)
 //   pilcfd envelope SPEC [--out DIR] [--overwrite]   (the wind-over-deck envelope: envelope.hpp)
 //
 // The steps of `pilcfd run` (run_command):
@@ -66,6 +67,7 @@
 #include "children.hpp"
 #include "config/case_config.hpp"
 #include "envelope.hpp"
+#include "hosts.hpp"
 #include "pace.hpp"
 #include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/files.hpp"
@@ -121,6 +123,8 @@ struct Options {
   bool plots = true;
   std::string cfd_command;  // replaces the local mpirun line (a lab's cluster)
   std::string airwake_cache = "runs/airwake";  // the warm starts' cache (warm_start.hpp)
+  std::string hosts_file;     // --hosts: each process on its host (hosts.hpp)
+  std::optional<Hosts> hosts;  // read from it before anything starts
 };
 
 json read_json(const fs::path& p) {
@@ -212,10 +216,43 @@ Plan check_run(const Options& opt) {
   }
   p.name = p.sweep ? p.sweep->name : p.sc.name;
   p.dir = opt.out.empty() ? fs::path("runs") / p.name : fs::path(opt.out);
+  if (opt.hosts && !opt.cfd_command.empty()) {
+    throw std::runtime_error("--hosts and --cfd-command: give one (--hosts starts the CFD side on the bridge host)");
+  }
   // Last of the checks, so that a refused scenario leaves no folder: a new
   // or empty run folder, or one cleared with --overwrite.
+  std::error_code ec;
+  const bool new_folder = !fs::exists(p.dir, ec);
   files::prepare_run_folder(p.dir, opt.overwrite);
+  if (opt.hosts) {
+    // Every host sees the run folder and the programs (a shared filesystem);
+    // a host that does not refuses the run before anything starts.
+    p.dir = fs::absolute(p.dir).lexically_normal();
+    std::vector<std::string> sim_programs = {PILCFD_SIM_EXE};
+    std::vector<std::string> bridge_programs, node_programs;
+    if (p.sc.coupling.mode == scenario::CouplingMode::full || (p.oge && p.oge->coupling.mode == scenario::CouplingMode::full)) {
+      bridge_programs = {k_bridge_exe};
+      node_programs = {PILCFD_SOLVER_EXE};
+    }
+    if (opt.monitor) sim_programs.push_back(k_monitor_exe);
+    try {
+      check_hosts(*opt.hosts, p.dir, sim_programs, bridge_programs, node_programs, opt.monitor);
+    } catch (const std::exception&) {
+      if (new_folder) fs::remove(p.dir, ec);  // empty: made above
+      throw;
+    }
+  }
   return p;
+}
+
+// A child on this machine, or with --hosts on `role`'s host through its
+// agent (hosts.hpp), with `env` set there.
+std::unique_ptr<Child> start_child(const Options& opt, const HostRole* role, const std::string& name,
+                                   std::vector<std::string> cmd, const fs::path& log,
+                                   std::optional<std::string> echo, const std::vector<std::string>& env = {}) {
+  if (!opt.hosts || role == nullptr) return std::make_unique<Child>(name, cmd, log, std::move(echo), env);
+  cmd = remote_command(*role, cmd, role_env(*role, env), fs::current_path());
+  return std::make_unique<Child>(name, cmd, log, std::move(echo), env, role->agent.stop == AgentStop::stdin_closed);
 }
 
 // One run of one scenario into `dir`.
@@ -254,6 +291,15 @@ std::unique_ptr<Child> start_cfd(const fs::path& scenario_file, const fs::path& 
   fs::create_directories(dir / "cfd");
   const std::string out = (dir / "cfd").string();
   std::vector<std::string> cmd;
+  if (opt.hosts) {  // on the bridge host, the solver ranks on the cluster's nodes
+    const fs::path job_hostfile = dir / "cfd" / "mpi.hostfile";
+    write_job_hostfile(*opt.hosts, job_hostfile);
+    std::vector<std::string> solver = {PILCFD_SOLVER_EXE, "--case", scenario_file.string(), "--out", out};
+    for (const std::string& a : solver_extra_args) solver.push_back(a);
+    cmd = mpirun_command(*opt.hosts, job_hostfile, {k_bridge_exe, "--case", scenario_file.string(), "--out", out},
+                         ranks, solver);
+    return start_child(opt, &opt.hosts->bridge, "cfd", cmd, dir / "cfd" / "cfd.log", std::string("  [cfd] "), k_mpi_env);
+  }
   if (!opt.cfd_command.empty()) {
     cmd = split_words(opt.cfd_command);
     for (const std::string& a : {std::string("--case"), scenario_file.string(), std::string("--out"), out}) cmd.push_back(a);
@@ -266,9 +312,9 @@ std::unique_ptr<Child> start_cfd(const fs::path& scenario_file, const fs::path& 
 }
 
 // Step 2 of a run: the monitor, its summary monitor.json.
-std::unique_ptr<Child> start_monitor(const fs::path& dir) {
-  return std::make_unique<Child>(
-      "monitor",
+std::unique_ptr<Child> start_monitor(const fs::path& dir, const Options& opt) {
+  return start_child(
+      opt, opt.hosts ? &opt.hosts->monitor : nullptr, "monitor",
       std::vector<std::string>{k_monitor_exe, "--quiet", "--exit-on-end", "--json-summary", (dir / "monitor.json").string(),
                                "--cfd-slices", (dir / "cfd" / "slices").string()},
       dir / "monitor.log", std::nullopt);
@@ -282,7 +328,7 @@ std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& 
                                   sim_dir.string()};
   if (opt.plots) cmd.push_back("--plots");
   for (const auto& a : sim_extra_args) cmd.push_back(a);
-  return std::make_unique<Child>("sim", cmd, dir / "sim.log", std::string("  [sim] "));
+  return start_child(opt, opt.hosts ? &opt.hosts->sim : nullptr, "sim", cmd, dir / "sim.log", std::string("  [sim] "));
 }
 
 // Step 4 of a run: waits for the flight to end. A stop signal is acted on
@@ -448,7 +494,7 @@ RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, c
   std::unique_ptr<Child> cfd;
   if (sc.coupling.mode == scenario::CouplingMode::full) cfd = start_cfd(scenario_file, dir, ranks, opt, solver_extra_args);  // 1
   std::unique_ptr<Child> monitor;
-  if (opt.monitor) monitor = start_monitor(dir);                                                           // 2
+  if (opt.monitor) monitor = start_monitor(dir, opt);                                                          // 2
   const std::unique_ptr<Child> sim = start_sim(scenario_file, dir, sim_dir, pace, opt, sim_extra_args);     // 3
   Stopping stop({cfd.get(), sim.get(), monitor.get()}, sim.get());                                         // 4
   StallWatch stalls({cfd.get(), sim.get(), monitor.get()});
@@ -705,12 +751,16 @@ int main(int argc, char** argv) {
                   "(and --restart-from CHECKPOINT after a warm start)");
   run->add_option("--airwake-cache", opt.airwake_cache,
                   "folder of the coupled CFD's cached warm starts (default runs/airwake)");
+  run->add_option("--hosts", opt.hosts_file,
+                  "hosts file (TOML): start each process on its host of a lab (docs/deploy.md, \"Lab layout\")")
+      ->check(CLI::ExistingFile);
   envelope::Options envelope_opt;
   CLI::App* envelope_cmd = envelope::add_command(app, envelope_opt);
   int rc = 0;
   if (!pilcfd::cli::parse(app, argc, argv, rc)) return rc;
   try {
     if (envelope_cmd->parsed()) return envelope_command(envelope_opt);
+    if (!opt.hosts_file.empty()) opt.hosts = load_hosts(opt.hosts_file);
     return run_command(opt);
   } catch (const std::exception& e) {  // refused before anything started (step 1)
     std::cerr << "pilcfd: " << e.what() << "\n";

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# One run of a scenario across the namespace lab, by hand:
+#   deploy/lab/run-lab.sh SCENARIO.toml [pilcfd run options...]
+# builds the lab (netns.sh up), writes each host's Cyclone DDS configuration
+# and the lab's hosts file, runs `pilcfd run SCENARIO --hosts FILE ...`
+# (the sim in the sim host, mpirun and the bridge in the bridge host, the
+# solver ranks on node1 and node2), prints the figures (wall time, CPU
+# seconds per process, the bytes each host's lab link carried) and removes
+# the lab on every exit path (also Ctrl-C, a SIGTERM, a failed run).
+#
+# Environment: PILCFD_LAB (default "pilcfd-lab"), the lab's name;
+# PILCFD_LAUNCHER, the pilcfd executable (default the release build's).
+# Exit status: pilcfd run's (2 when the lab cannot be built).
+# Needs root (ip netns) and /usr/bin/python3 for the figures.
+set -euo pipefail
+HERE="$(cd "$(dirname "$0")" && pwd)"
+ROOT="$(cd "${HERE}/../.." && pwd)"
+export PILCFD_LAB="${PILCFD_LAB:-pilcfd-lab}"
+PILCFD="${PILCFD_LAUNCHER:-${ROOT}/build/release/sim_server/launcher/pilcfd}"
+[[ $# -ge 1 ]] || { echo "usage: run-lab.sh SCENARIO.toml [pilcfd run options...]" >&2; exit 2; }
+[[ -x "$PILCFD" ]] || { echo "run-lab.sh: no launcher at $PILCFD (build it, or set PILCFD_LAUNCHER)" >&2; exit 2; }
+scenario="$1"; shift
+args=("$@")
+out=""
+for ((i = 0; i < ${#args[@]}; i++)); do
+    [[ "${args[$i]}" == "--out" && $((i + 1)) -lt ${#args[@]} ]] && out="${args[$((i + 1))]}"
+done
+if [[ -z "$out" ]]; then
+    out="runs/lab-$(basename "${scenario%.toml}")"
+    args+=(--out "$out")
+fi
+
+"${HERE}/netns.sh" up || exit 2
+launcher_pid=""
+finish() {
+    local rc=$?
+    trap - EXIT INT TERM
+    if [[ -n "$launcher_pid" ]] && kill -0 "$launcher_pid" 2>/dev/null; then
+        kill -TERM "$launcher_pid" 2>/dev/null || true
+        wait "$launcher_pid" 2>/dev/null || true
+    fi
+    "${HERE}/netns.sh" down
+    exit "$rc"
+}
+trap finish EXIT
+# A stop signal goes to the launcher, which stops the run (docs/launcher.md,
+# "Stopping a run"); the lab is removed once it has ended.
+on_signal() { [[ -n "$launcher_pid" ]] && kill "-$1" "$launcher_pid" 2>/dev/null || true; }
+trap 'on_signal INT' INT
+trap 'on_signal TERM' TERM
+
+state="/run/pilcfd-lab/${PILCFD_LAB}"
+for h in sim cockpit bridge; do "${HERE}/netns.sh" dds-config "$h" >/dev/null; done
+# The namespace lab's hosts file for this lab's name, every path absolute.
+sed -e "s#/run/pilcfd-lab/pilcfd-lab/#${state}/#" \
+    -e "s#\"./netns-agent.sh\"#\"${HERE}/netns-agent.sh\"#" \
+    -e "s#\"cluster.netns.hostfile\"#\"${HERE}/cluster.netns.hostfile\"#" \
+    "${HERE}/hosts.netns.toml" > "${state}/hosts.toml"
+
+link_bytes() {  # HOST -> "rx tx" of its lab link
+    "${HERE}/netns.sh" exec "$1" sh -c 'echo $(cat /sys/class/net/lab0/statistics/rx_bytes) $(cat /sys/class/net/lab0/statistics/tx_bytes)'
+}
+declare -A before
+for h in sim bridge node1 node2; do before[$h]="$(link_bytes "$h")"; done
+t0=$(date +%s.%N)
+set +e
+"$PILCFD" run "$scenario" --hosts "${state}/hosts.toml" "${args[@]}" &
+launcher_pid=$!
+while :; do
+    wait "$launcher_pid"; rc=$?
+    kill -0 "$launcher_pid" 2>/dev/null || break  # a trapped signal interrupts wait: wait again
+done
+launcher_pid=""
+set -e
+t1=$(date +%s.%N)
+
+echo "run-lab.sh: lab ${PILCFD_LAB}: pilcfd run exit status ${rc}, wall $(/usr/bin/python3 -c "print(f'{$t1 - $t0:.1f}')") s (this machine's load included)"
+echo "run-lab.sh: bytes over each host's lab link during the run (received / sent):"
+for h in sim bridge node1 node2; do
+    read -r rx0 tx0 <<< "${before[$h]}"
+    read -r rx1 tx1 <<< "$(link_bytes "$h")"
+    printf 'run-lab.sh:   %-7s %12d / %12d\n' "$h" $((rx1 - rx0)) $((tx1 - tx0))
+done
+if [[ -r "${out}/summary.json" ]]; then
+    /usr/bin/python3 - "${out}/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+cpu = s.get("process_cpu_s", {})
+print("run-lab.sh: CPU seconds per process: " + ", ".join(f"{k} {v:.2f}" for k, v in cpu.items() if isinstance(v, (int, float))))
+PY
+fi
+exit "$rc"

@@ -1,0 +1,105 @@
+#pragma once
+// `pilcfd run --hosts FILE`: where each process of a run starts (docs/deploy.md,
+// "Lab layout"). The hosts file (TOML, read strictly by config::Table) names,
+// per role, the host, its lab address, its Cyclone DDS configuration and the
+// agent that reaches it (ssh by default; deploy/lab/netns-agent.sh in the
+// namespace lab); the cluster's solver nodes come from an Open MPI hostfile.
+//
+// What this code relies on:
+// - an agent is called as `AGENT... HOST COMMAND`, COMMAND one word that a
+//   POSIX shell on HOST runs (ssh's contract; Open MPI's plm_rsh_agent calls
+//   it the same way, with several words that ssh joins);
+// - the run folder, the scenario and the executables have the same paths on
+//   every host (a shared filesystem): check_hosts proves it for the run
+//   folder and the programs before anything starts;
+// - a process started through an agent whose `agent_stop` is "signal" is
+//   the agent process itself (the agent execs into it: ip netns exec), so
+//   the launcher's signals reach it; with "stdin" (ssh) a signal ends only
+//   the local agent, so the remote command is wrapped: it gets SIGTERM when
+//   the agent's connection, and with it the wrapper's stdin, closes
+//   (remote_command; the launcher holds the agent's stdin open while it runs).
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pilcfd::launcher {
+
+// How a stop reaches a process started through an agent.
+enum class AgentStop {
+  signal,  // the agent execs into the command: a signal to it is a signal to the command
+  stdin_closed,  // the agent (ssh) passes no signal: the command is stopped when its stdin closes
+};
+
+struct Agent {
+  std::vector<std::string> words;  // the command line before HOST, e.g. {"ssh", "-o", "BatchMode=yes"}
+  AgentStop stop = AgentStop::stdin_closed;
+};
+
+// One role's place: the sim, the monitor or the CFD bridge (where mpirun runs).
+struct HostRole {
+  std::string role;        // "sim", "monitor", "bridge"
+  std::string host;        // as the agent is given it (a name or an address)
+  std::string address;     // its IPv4 lab address
+  std::string dds_config;  // the Cyclone DDS configuration file on that host (CYCLONEDDS_URI)
+  Agent agent;
+};
+
+struct ClusterNode {
+  std::string host;  // as in the Open MPI hostfile
+  int slots = 1;
+};
+
+struct Hosts {
+  std::filesystem::path file;  // the hosts file, absolute
+  HostRole sim, monitor, bridge;
+  std::filesystem::path mpi_hostfile;  // the cluster's solver nodes (Open MPI hostfile)
+  std::vector<ClusterNode> nodes;      // read from it
+  std::string network;                 // CIDR of the lab network: btl_tcp_if_include, oob_tcp_if_include
+  std::string mpi_agent;               // plm_rsh_agent: how mpirun reaches the nodes
+  std::vector<std::string> mpi_params;  // cluster.mca: further "--mca NAME VALUE" triples, flattened
+};
+
+// Reads a hosts file; throws config::ConfigError naming the file, the key
+// and what is allowed.
+Hosts load_hosts(const std::filesystem::path& file);
+
+// Reads an Open MPI hostfile ("HOST [slots=N] [max_slots=N]" lines, # comments);
+// throws config::ConfigError naming the file and the line.
+std::vector<ClusterNode> load_mpi_hostfile(const std::filesystem::path& file);
+
+// `s` quoted for a POSIX shell.
+std::string shell_quote(const std::string& s);
+
+// The local command line that runs `argv` on `r`'s host in `cwd` with `env`
+// ("NAME=value", role_env) set there.
+std::vector<std::string> remote_command(const HostRole& r, const std::vector<std::string>& argv,
+                                        const std::vector<std::string>& env, const std::filesystem::path& cwd);
+
+// The environment a process on `r`'s host gets: CYCLONEDDS_URI from its
+// dds_config, then `extra` and every PILCFD_* variable of
+// the launcher's own environment (PILCFD_DDS_DOMAIN, PILCFD_LAB, ...).
+std::vector<std::string> role_env(const HostRole& r, const std::vector<std::string>& extra);
+
+// The mpirun line of the CFD side, run on the bridge host: rank 0 the
+// bridge (there), ranks 1..N the solvers on the cluster nodes, by the
+// hostfile `job_hostfile` (written by write_job_hostfile).
+std::vector<std::string> mpirun_command(const Hosts& h, const std::filesystem::path& job_hostfile,
+                                        const std::vector<std::string>& bridge_argv, int ranks,
+                                        const std::vector<std::string>& solver_argv);
+
+// The CFD job's hostfile: the bridge host (one slot) and the cluster's nodes.
+void write_job_hostfile(const Hosts& h, const std::filesystem::path& file);
+
+// Before anything starts: on every host of the run (through its agent), the
+// run folder `dir` is visible (a file written here is read there) and each
+// of `programs` is executable, the role's DDS configuration readable.
+// Throws std::runtime_error naming the hosts file, the host and what is
+// missing. Waits at most `timeout_s` per host.
+void check_hosts(const Hosts& h, const std::filesystem::path& dir, const std::vector<std::string>& sim_programs,
+                 const std::vector<std::string>& bridge_programs, const std::vector<std::string>& node_programs,
+                 bool monitor, double timeout_s = 30.0);
+
+}  // namespace pilcfd::launcher
