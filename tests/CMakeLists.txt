@@ -41,3 +41,8 @@ endif()
 if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_COCKPIT)
   add_subdirectory(regression)
 endif()
+# The namespace lab: the coupled topology across hosts (needs the launcher,
+# the sim, the CFD and its bridge).
+if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD)
+  add_subdirectory(lab)
+endif()

@@ -183,7 +183,11 @@ Hosts load_hosts(const fs::path& file) {
     h.mpi_params.insert(h.mpi_params.end(), {"--mca", mca[i], mca[i + 1]});
   }
   root.finish();
-  h.nodes = load_mpi_hostfile(h.mpi_hostfile);
+  try {
+    h.nodes = load_mpi_hostfile(h.mpi_hostfile);
+  } catch (const config::ConfigError& e) {
+    throw c.error("hostfile", e.what());
+  }
   return h;
 }
 

@@ -74,3 +74,15 @@ if(TARGET pilcfd)
     LIBS pilcfd::common LABELS functional TIMEOUT 60)
   target_include_directories(test_launcher_relay PRIVATE ${PROJECT_SOURCE_DIR}/sim_server/launcher)
 endif()
+if(TARGET pilcfd)
+  # `pilcfd run --hosts` (hosts.cpp): the hosts file's refusals, the command
+  # lines through an ssh-like local agent, and the launcher's refusals before
+  # anything starts (a bad file; a host without the run folder: a mount
+  # namespace, skipped where not permitted).
+  pilcfd_add_gtest(NAME test_launcher_hosts SOURCES hosts_test.cpp ${PROJECT_SOURCE_DIR}/sim_server/launcher/hosts.cpp
+    LIBS pilcfd::common LABELS functional TIMEOUT 120)
+  target_include_directories(test_launcher_hosts PRIVATE ${PROJECT_SOURCE_DIR}/sim_server/launcher)
+  target_compile_definitions(test_launcher_hosts PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PILCFD_LAUNCHER="$<TARGET_FILE:pilcfd>")
+  add_dependencies(test_launcher_hosts pilcfd)
+endif()

@@ -1,0 +1,262 @@
+// `pilcfd run --hosts FILE` (sim_server/launcher/hosts.hpp): the hosts
+// file's reader (every refusal names the file, the key and what is
+// allowed), the command lines it builds (run through a local agent that
+// behaves as ssh does: the words survive the remote shell), and the
+// launcher's refusals before anything starts: a bad hosts file, and a host
+// that cannot see the run folder (exit 2, no run folder left behind).
+#include "hosts.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <thread>
+#include <string>
+#include <vector>
+
+#include "child_process.hpp"
+#include "pilcfd/common/config.hpp"
+
+namespace fs = std::filesystem;
+using namespace pilcfd::launcher;
+using namespace std::chrono_literals;
+
+namespace {
+
+fs::path fresh_dir(const std::string& tag) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("pilcfd_hosts_" + std::to_string(getpid()) + "_" + tag);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  if (p.extension() == ".sh") fs::permissions(p, fs::perms::owner_all, fs::perm_options::add);
+}
+
+const std::string k_good = R"(
+[sim]
+host = "fdm"
+address = "192.168.10.1"
+dds_config = "cyclonedds-flight.xml"
+[bridge]
+host = "cfd-bridge"
+address = "192.168.10.3"
+dds_config = "/etc/pilcfd/cyclonedds-bridge.xml"
+[cluster]
+hostfile = "cluster.hostfile"
+network = "192.168.10.0/24"
+)";
+
+// Writes a hosts file (`text`) and its cluster hostfile into `dir`.
+fs::path hosts_file(const fs::path& dir, const std::string& text,
+                    const std::string& hostfile = "node1 slots=2\nnode2 slots=2  # the second\n") {
+  write(dir / "cluster.hostfile", hostfile);
+  write(dir / "hosts.toml", text);
+  return dir / "hosts.toml";
+}
+
+// load_hosts' message for `text` ("" when it loads).
+std::string refusal(const std::string& text, const std::string& hostfile = "node1 slots=2\n") {
+  const fs::path dir = fresh_dir("refusal");
+  try {
+    load_hosts(hosts_file(dir, text, hostfile));
+  } catch (const pilcfd::config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// Runs `cmd` with its stdin a pipe held open (as the launcher holds an
+// ssh agent's), closed after `close_after` (or once the command has ended);
+// its exit status and output.
+std::pair<int, std::string> run_holding_stdin(const std::vector<std::string>& cmd,
+                                              std::optional<std::chrono::milliseconds> close_after) {
+  int in[2], out[2];
+  if (pipe(in) != 0 || pipe(out) != 0) return {-1, "pipe"};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(in[0], STDIN_FILENO);
+    dup2(out[1], STDOUT_FILENO);
+    dup2(out[1], STDERR_FILENO);
+    for (int fd : {in[0], in[1], out[0], out[1]}) close(fd);
+    std::vector<std::string> store = cmd;
+    std::vector<char*> argv;
+    for (auto& a : store) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  close(in[0]);
+  close(out[1]);
+  if (close_after) {
+    std::this_thread::sleep_for(*close_after);
+    close(in[1]);
+  }
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  close(out[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  if (!close_after) close(in[1]);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), text};
+}
+
+}  // namespace
+
+TEST(Hosts, ReadsEachRoleWithTheDefaults) {
+  const fs::path dir = fresh_dir("good");
+  const Hosts h = load_hosts(hosts_file(dir, k_good));
+  EXPECT_EQ(h.sim.host, "fdm");
+  EXPECT_EQ(h.sim.address, "192.168.10.1");
+  EXPECT_EQ(h.sim.dds_config, (dir / "cyclonedds-flight.xml").string());  // relative to the hosts file
+  EXPECT_EQ(h.bridge.dds_config, "/etc/pilcfd/cyclonedds-bridge.xml");
+  // The monitor beside the sim; ssh by default, stopped through its stdin.
+  EXPECT_EQ(h.monitor.host, "fdm");
+  EXPECT_EQ(h.monitor.role, "monitor");
+  EXPECT_EQ(h.sim.agent.words, (std::vector<std::string>{"ssh", "-o", "BatchMode=yes"}));
+  EXPECT_EQ(h.sim.agent.stop, AgentStop::stdin_closed);
+  EXPECT_EQ(h.mpi_agent, "ssh -o BatchMode=yes");
+  ASSERT_EQ(h.nodes.size(), 2u);
+  EXPECT_EQ(h.nodes[1].host, "node2");
+  EXPECT_EQ(h.nodes[1].slots, 2);
+  // An agent given by a relative path is the hosts file's neighbour and,
+  // not being ssh, passes signals unless told otherwise.
+  const Hosts n = load_hosts(hosts_file(dir, "agent = \"./agent.sh\"\n" + k_good));
+  EXPECT_EQ(n.bridge.agent.words.front(), (dir / "agent.sh").string());
+  EXPECT_EQ(n.bridge.agent.stop, AgentStop::signal);
+  EXPECT_EQ(n.mpi_agent, (dir / "agent.sh").string());
+}
+
+TEST(Hosts, RefusesABadFileNamingTheFileTheKeyAndWhatIsAllowed) {
+  struct Case {
+    std::string text, hostfile, expect;
+  };
+  const std::vector<Case> cases = {
+      {replaced(k_good, "host = \"fdm\"\n", ""), "node1\n", "sim.host"},
+      {replaced(k_good, "192.168.10.3", "192.168.10.300"), "node1\n", "bridge.address: \"192.168.10.300\" is not an IPv4 address"},
+      {replaced(k_good, "192.168.10.3", "10.0.0.3"), "node1\n", "cluster.network: 192.168.10.0/24 does not hold the bridge's address"},
+      {replaced(k_good, "192.168.10.0/24", "192.168.10.0"), "node1\n", "cluster.network: \"192.168.10.0\" is not an IPv4 network"},
+      {replaced(k_good, "host = \"fdm\"", "host = \"fdm; rm -rf /\""), "node1\n", "sim.host: \"fdm; rm -rf /\" is not a host name"},
+      {"agent_stop = \"maybe\"\n" + k_good, "node1\n", "agent_stop"},
+      {k_good + "mca = \"btl_tcp_port_min_v4\"\n", "node1\n", "cluster.mca"},
+      {k_good + "colour = \"red\"\n", "node1\n", "cluster.colour"},
+      {k_good, "node1 slots=0\n", "cluster.hostfile:1: slots: \"0\" is not an integer 1-1024"},
+      {k_good, "node1\nnode1\n", "cluster.hostfile:2: host node1 is listed twice"},
+      {k_good, "# none\n", "lists no node"},
+  };
+  for (const Case& c : cases) {
+    const std::string m = refusal(c.text, c.hostfile);
+    EXPECT_NE(m.find(c.expect), std::string::npos) << "expected \"" << c.expect << "\" in: " << m;
+    EXPECT_EQ(m.rfind(fs::path(::testing::TempDir()).string(), 0), 0u) << m;  // the hosts file's name first
+    EXPECT_NE(m.find("hosts.toml: "), std::string::npos) << m;
+  }
+}
+
+TEST(Hosts, TheCommandLinesSurviveTheRemoteShell) {
+  const fs::path dir = fresh_dir("quote");
+  // An agent with ssh's contract: the words after HOST joined and run by sh.
+  write(dir / "agent.sh", "#!/bin/sh\nshift\nexec sh -c \"$*\"\n");
+  for (const char* stop : {"signal", "stdin"}) {
+    const Hosts h = load_hosts(hosts_file(dir, "agent = \"./agent.sh\"\nagent_stop = \"" + std::string(stop) + "\"\n" + k_good));
+    const std::vector<std::string> argv = {"/bin/sh", "-c", "printf '%s|' \"$PWD\" \"$CYCLONEDDS_URI\" \"$@\"", "sh",
+                                           "a b", "it's", "$HOME", "*"};
+    const std::vector<std::string> cmd = remote_command(h.sim, argv, role_env(h.sim, {"EXTRA=x y"}), dir);
+    const auto [status, output] = run_holding_stdin(cmd, std::nullopt);
+    EXPECT_EQ(status, 0) << stop << ": " << output;
+    EXPECT_NE(output.find(dir.string() + "|file://" + (dir / "cyclonedds-flight.xml").string() + "|a b|it's|$HOME|*|"),
+              std::string::npos)
+        << stop << ": " << output;
+  }
+}
+
+TEST(Hosts, AnAgentThatPassesNoSignalStopsTheCommandWhenItsStdinCloses) {
+  const fs::path dir = fresh_dir("stdin");
+  // ssh's contract, signals included: the command runs in a session of its
+  // own (setsid), out of reach of a signal to the agent; only the agent's
+  // stdin connects the two.
+  write(dir / "agent.sh", "#!/bin/sh\nshift\nexec setsid --wait sh -c \"$*\"\n");
+  const Hosts h = load_hosts(hosts_file(dir, "agent = \"./agent.sh\"\nagent_stop = \"stdin\"\n" + k_good));
+  const std::vector<std::string> argv = {"/bin/sh", "-c",
+                                         "trap 'echo stopped by SIGTERM; exit 7' TERM; echo running; "
+                                         "while :; do sleep 0.05; done"};
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto [status, output] = run_holding_stdin(remote_command(h.sim, argv, {}, dir), 1500ms);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // It ran until its stdin closed, got SIGTERM then, and the agent ended
+  // with its exit status.
+  EXPECT_EQ(status, 7) << output;
+  EXPECT_NE(output.find("running\nstopped by SIGTERM\n"), std::string::npos) << output;
+  EXPECT_GT(s, 1.4);
+  EXPECT_LT(s, 10.0);
+}
+
+TEST(Hosts, TheCfdJobPutsTheBridgeOnItsHostAndTheRanksOnTheNodes) {
+  const fs::path dir = fresh_dir("mpirun");
+  const Hosts h = load_hosts(hosts_file(dir, k_good + "mca = \"btl_tcp_port_min_v4 46000\"\n"));
+  const std::vector<std::string> cmd = mpirun_command(h, dir / "job.hostfile", {"bridge", "--case", "c"}, 3, {"solver"});
+  auto at = [&](const std::string& w) { return std::find(cmd.begin(), cmd.end(), w) - cmd.begin(); };
+  ASSERT_LT(at(":"), static_cast<long>(cmd.size()));
+  EXPECT_EQ(cmd[at("plm_rsh_agent") + 1], "ssh -o BatchMode=yes");
+  EXPECT_EQ(cmd[at("btl_tcp_if_include") + 1], "192.168.10.0/24");
+  EXPECT_EQ(cmd[at("oob_tcp_if_include") + 1], "192.168.10.0/24");
+  EXPECT_EQ(cmd[at("btl_tcp_port_min_v4") + 1], "46000");
+  // rank 0: the bridge, on the bridge's address; then 3 solver ranks over the nodes
+  EXPECT_EQ(std::vector<std::string>(cmd.begin() + at("bridge") - 4, cmd.begin() + at("bridge")),
+            (std::vector<std::string>{"-np", "1", "--host", "192.168.10.3"}));
+  EXPECT_EQ(std::vector<std::string>(cmd.begin() + at(":"), cmd.end()),
+            (std::vector<std::string>{":", "-np", "3", "--host", "node1:2,node2:2", "solver"}));
+  write_job_hostfile(h, dir / "job.hostfile");
+  std::ifstream in(dir / "job.hostfile");
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(all.find("\n192.168.10.3 slots=1\nnode1 slots=2\nnode2 slots=2\n"), std::string::npos) << all;
+}
+
+TEST(Hosts, TheLauncherRefusesABadHostsFileBeforeAnythingStarts) {
+  const fs::path dir = fresh_dir("launcher_bad");
+  const fs::path file = hosts_file(dir, replaced(k_good, "192.168.10.3", "bridge-host"));
+  const fs::path out = dir / "run";
+  auto p = pilcfd::test::with_messages(PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
+                                                         "--hosts", file.string(), "--out", out.string()});
+  EXPECT_EQ(p.wait_exit(30s), 2);
+  EXPECT_NE(p.output().find(file.string() + ": bridge.address: \"bridge-host\" is not an IPv4 address"), std::string::npos)
+      << p.output();
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Hosts, TheLauncherRefusesAHostThatCannotSeeTheRunFolder) {
+  // An agent whose "host" has its own /tmp (a mount namespace with an empty
+  // tmpfs there): a host without the shared filesystem under the run folder.
+  int rc = std::system("unshare -m true 2>/dev/null");
+  if (rc != 0) GTEST_SKIP() << "mount namespaces are not permitted here (unshare -m): needs root";
+  const fs::path dir = fresh_dir("launcher_unshared");
+  write(dir / "agent.sh", "#!/bin/sh\nshift\nexec unshare -m sh -c 'mount -t tmpfs none /tmp && exec sh -c \"$0\"' \"$*\"\n");
+  std::string text = "agent = \"./agent.sh\"\n" + k_good;
+  for (const char* f : {"cyclonedds-flight.xml\"", "/etc/pilcfd/cyclonedds-bridge.xml\""}) {
+    text = replaced(text, f, "/dev/null\"");
+  }
+  const fs::path file = hosts_file(dir, text, "node1\n");
+  const fs::path out = dir / "run";  // under /tmp (the test's TempDir)
+  ASSERT_EQ(out.string().rfind("/tmp/", 0), 0u) << "the test needs its folders under /tmp";
+  auto p = pilcfd::test::with_messages(PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
+                                                         "--hosts", file.string(), "--out", out.string(), "--no-plots"});
+  EXPECT_EQ(p.wait_exit(60s), 2) << p.output();
+  EXPECT_NE(p.output().find("sim host 'fdm' (sim.host): the run folder " + out.string() + " is not visible there"),
+            std::string::npos)
+      << p.output();
+  EXPECT_NE(p.output().find("cluster node 'node1'"), std::string::npos) << p.output();
+  EXPECT_FALSE(fs::exists(out));  // made for the check, removed with the refusal
+}
