@@ -120,30 +120,24 @@ cmd_netem() {
 cmd_cut() { ip -n "$(switch_ns)" link set "v-$1" down; }
 cmd_restore() { ip -n "$(switch_ns)" link set "v-$1" up; }
 
-# The host's Cyclone DDS configuration: its lab address as the one interface,
-# no multicast, every lab host as a unicast peer.
+# The host's Cyclone DDS configuration (deploy/lab/dds-config.sh, by the
+# host's role): its lab address as the one interface, no multicast, every
+# lab host as a unicast peer. PILCFD_LAB_SECURITY_XML, when set, names a file
+# whose text (a <Security> element, deploy/security/) takes the place of
+# @SECURITY@; unset: none.
 cmd_dds_config() {
     [[ $# -eq 1 ]] || die "dds-config HOST"
-    local h="$1" peers="" p
-    for p in "${HOSTS[@]}"; do
-        peers+="        <Peer address=\"$(addr_of "$p")\"/>"$'\n'
-    done
+    local h="$1" role p peers=()
+    case "$h" in
+        sim) role=flight ;;
+        cockpit) role=cockpit ;;
+        *) host_index "$h" >/dev/null; role=bridge ;;  # the bridge and the cluster nodes
+    esac
+    for p in "${HOSTS[@]}"; do peers+=("$(addr_of "$p")"); done
     mkdir -p "${STATE}"
     local out="${STATE}/cyclonedds-${h}.xml"
     local tmp="${out}.tmp"
-    # PILCFD_LAB_SECURITY_XML, when set, names a file whose text (a <Security>
-    # element, deploy/security/) takes the place of @SECURITY@; unset: none.
-    local security=""
-    if [[ -n "${PILCFD_LAB_SECURITY_XML:-}" ]]; then
-        [[ -r "${PILCFD_LAB_SECURITY_XML}" ]] || die "PILCFD_LAB_SECURITY_XML: cannot read '${PILCFD_LAB_SECURITY_XML}'"
-        security="$(cat "${PILCFD_LAB_SECURITY_XML}")"
-    fi
-    ADDRESS="$(addr_of "$h")" PEERS="$peers" ROLE="$h" SECURITY="$security" \
-        awk '{ gsub(/@ADDRESS@/, ENVIRON["ADDRESS"]); gsub(/@ROLE@/, ENVIRON["ROLE"]);
-               if ($0 ~ /@PEERS@/) { printf "%s", ENVIRON["PEERS"]; next }
-               if ($0 ~ /@SECURITY@/) { if (ENVIRON["SECURITY"] != "") print ENVIRON["SECURITY"]; next }
-               print }' \
-        "${HERE}/cyclonedds-lab.xml.in" > "$tmp"
+    "${HERE}/dds-config.sh" "$role" "$(addr_of "$h")" "${peers[@]}" > "$tmp" || { rm -f "$tmp"; exit 2; }
     mv "$tmp" "$out"
     echo "$out"
 }

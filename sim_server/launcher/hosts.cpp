@@ -219,9 +219,11 @@ std::vector<std::string> remote_command(const HostRole& r, const std::vector<std
     // shell that sends it SIGTERM when the agent's connection closes (its
     // stdin ends: the local agent was stopped or died) and that forwards a
     // SIGTERM / SIGINT / SIGHUP it gets; it exits with the command's status.
+    // (A background job's stdin is /dev/null in a shell without job
+    // control: the watcher reads the agent's stdin through fd 3.)
     line += " sh -c " +
-            shell_quote("trap 'kill -TERM $p 2>/dev/null' TERM INT HUP; \"$@\" </dev/null & p=$!; "
-                        "{ cat >/dev/null; kill -TERM $p 2>/dev/null; } >/dev/null 2>&1 & "
+            shell_quote("exec 3<&0; trap 'kill -TERM $p 2>/dev/null' TERM INT HUP; \"$@\" </dev/null 3<&- & p=$!; "
+                        "{ cat <&3 >/dev/null; kill -TERM $p 2>/dev/null; } >/dev/null 2>&1 & exec 3<&-; "
                         "s=0; while kill -0 $p 2>/dev/null; do wait $p; s=$?; done; exit $s") +
             " pilcfd-remote";
   }

@@ -141,6 +141,19 @@ TEST(Hosts, ReadsEachRoleWithTheDefaults) {
   EXPECT_EQ(n.mpi_agent, (dir / "agent.sh").string());
 }
 
+TEST(Hosts, TheShippedHostsFilesRead) {
+  const fs::path lab = fs::path(PILCFD_SOURCE_DIR) / "deploy/lab";
+  const Hosts real = load_hosts(lab / "hosts.example.toml");
+  EXPECT_EQ(real.monitor.host, "operator.lab");
+  EXPECT_EQ(real.nodes.size(), 2u);
+  EXPECT_EQ(real.mpi_params.size(), 9u);  // three "--mca NAME VALUE": the pinned port ranges
+  const Hosts ns = load_hosts(lab / "hosts.netns.toml");
+  EXPECT_EQ(ns.sim.agent.words, std::vector<std::string>{(lab / "netns-agent.sh").string()});
+  EXPECT_EQ(ns.sim.agent.stop, AgentStop::signal);
+  ASSERT_EQ(ns.nodes.size(), 2u);
+  EXPECT_EQ(ns.nodes[0].host, "10.210.0.4");
+}
+
 TEST(Hosts, RefusesABadFileNamingTheFileTheKeyAndWhatIsAllowed) {
   struct Case {
     std::string text, hostfile, expect;
@@ -190,17 +203,22 @@ TEST(Hosts, AnAgentThatPassesNoSignalStopsTheCommandWhenItsStdinCloses) {
   // stdin connects the two.
   write(dir / "agent.sh", "#!/bin/sh\nshift\nexec setsid --wait sh -c \"$*\"\n");
   const Hosts h = load_hosts(hosts_file(dir, "agent = \"./agent.sh\"\nagent_stop = \"stdin\"\n" + k_good));
+  // The command counts its own 50 ms naps until SIGTERM comes.
   const std::vector<std::string> argv = {"/bin/sh", "-c",
-                                         "trap 'echo stopped by SIGTERM; exit 7' TERM; echo running; "
-                                         "while :; do sleep 0.05; done"};
+                                         "n=0; trap 'echo stopped by SIGTERM after $n naps; exit 7' TERM; echo running; "
+                                         "while :; do sleep 0.05; n=$((n + 1)); done"};
   const auto t0 = std::chrono::steady_clock::now();
   const auto [status, output] = run_holding_stdin(remote_command(h.sim, argv, {}, dir), 1500ms);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // It ran until its stdin closed, got SIGTERM then, and the agent ended
-  // with its exit status.
+  // It ran until its stdin closed (1.5 s: at most 30 naps, at least 10 on
+  // this loaded machine), got SIGTERM then, and the agent ended with its
+  // exit status.
   EXPECT_EQ(status, 7) << output;
-  EXPECT_NE(output.find("running\nstopped by SIGTERM\n"), std::string::npos) << output;
-  EXPECT_GT(s, 1.4);
+  const auto at = output.find("running\nstopped by SIGTERM after ");
+  ASSERT_NE(at, std::string::npos) << output;
+  const int naps = std::stoi(output.substr(at + std::string("running\nstopped by SIGTERM after ").size()));
+  EXPECT_GE(naps, 10) << output;
+  EXPECT_LE(naps, 30) << output;
   EXPECT_LT(s, 10.0);
 }
 
