@@ -32,6 +32,25 @@ fi
 
 "${HERE}/netns.sh" up || exit 2
 launcher_pid=""
+# The processes still in the lab's hosts.
+lab_pids() {
+    local h
+    for h in sim cockpit bridge node1 node2; do ip netns pids "${PILCFD_LAB}-$h" 2>/dev/null || true; done
+}
+# Before the lab goes, its processes end: a launcher that was killed leaves
+# its children to the kernel's SIGTERM, and mpirun then needs the lab's links
+# to stop its daemons on the nodes (removed under it, it would wait for them
+# for ever). They get 20 s, then SIGKILL.
+drain_lab() {
+    local i
+    for i in $(seq 100); do
+        [[ -z "$(lab_pids)" ]] && return 0
+        sleep 0.2
+    done
+    echo "run-lab.sh: processes left in the lab after 20 s, killed: $(lab_pids | tr '\n' ' ')" >&2
+    lab_pids | xargs -r kill -KILL 2>/dev/null || true
+    sleep 0.5
+}
 finish() {
     local rc=$?
     trap - EXIT INT TERM
@@ -39,6 +58,7 @@ finish() {
         kill -TERM "$launcher_pid" 2>/dev/null || true
         wait "$launcher_pid" 2>/dev/null || true
     fi
+    drain_lab
     "${HERE}/netns.sh" down
     exit "$rc"
 }

@@ -28,18 +28,23 @@ namespace {
 std::vector<std::string> split_words(const std::string& s) {
   std::istringstream is(s);
   std::vector<std::string> w;
-  for (std::string x; is >> x;) w.push_back(x);
+  for (std::string x; is >> x;)
+    w.push_back(x);
   return w;
 }
 
-bool ipv4(const std::string& s, in_addr& out) { return inet_pton(AF_INET, s.c_str(), &out) == 1; }
+bool ipv4(const std::string& s, in_addr& out) {
+  return inet_pton(AF_INET, s.c_str(), &out) == 1;
+}
 
 // "a.b.c.d/n" -> network and prefix length; false if not that form.
 bool cidr(const std::string& s, in_addr& net, int& bits) {
   const auto slash = s.find('/');
-  if (slash == std::string::npos || !ipv4(s.substr(0, slash), net)) return false;
+  if (slash == std::string::npos || !ipv4(s.substr(0, slash), net))
+    return false;
   const std::string b = s.substr(slash + 1);
-  if (b.empty() || b.size() > 2 || b.find_first_not_of("0123456789") != std::string::npos) return false;
+  if (b.empty() || b.size() > 2 || b.find_first_not_of("0123456789") != std::string::npos)
+    return false;
   bits = std::stoi(b);
   return bits >= 0 && bits <= 32;
 }
@@ -52,43 +57,63 @@ bool in_network(const in_addr& a, const in_addr& net, int bits) {
 // A host name or address as an agent and Open MPI take it: no spaces, no
 // shell characters, not empty.
 bool plain_host(const std::string& h) {
-  return !h.empty() && h.size() <= 253 && h.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-_") == std::string::npos &&
+  return !h.empty() && h.size() <= 253 &&
+         h.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-_") ==
+             std::string::npos &&
          h[0] != '-';
 }
 
-// The agent command: words split on spaces; a first word with a '/' that is
-// relative is relative to the hosts file's folder (like every path in it).
+// A command line split on spaces; a first word with a '/' that is relative
+// is relative to the hosts file's folder (like every path in it).
+std::vector<std::string> command_words(const std::string& line, const fs::path& folder) {
+  std::vector<std::string> w = split_words(line);
+  if (!w.empty() && w.front().find('/') != std::string::npos && fs::path(w.front()).is_relative()) {
+    w.front() = (folder / w.front()).lexically_normal().string();
+  }
+  return w;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string s;
+  for (const auto& w : words)
+    s += (s.empty() ? "" : " ") + w;
+  return s;
+}
+
 Agent read_agent(const config::Table& t, const fs::path& folder, const std::optional<Agent>& fallback) {
   if (!t.has("agent") && fallback) {
     Agent a = *fallback;
-    a.stop = t.choice_or("agent_stop", a.stop == AgentStop::signal ? "signal" : "stdin", {"signal", "stdin"}) == "signal"
+    a.stop = t.choice_or("agent_stop", a.stop == AgentStop::signal ? "signal" : "stdin",
+                         {"signal", "stdin"}) == "signal"
                  ? AgentStop::signal
                  : AgentStop::stdin_closed;
     return a;
   }
   Agent a;
-  a.words = split_words(t.string_or("agent", "ssh -o BatchMode=yes"));
-  if (a.words.empty()) throw t.error("agent", "empty; allowed: a command line, e.g. \"ssh -o BatchMode=yes\"");
-  std::string& exe = a.words.front();
-  if (exe.find('/') != std::string::npos && fs::path(exe).is_relative()) exe = (folder / exe).lexically_normal().string();
+  a.words = command_words(t.string_or("agent", "ssh -o BatchMode=yes"), folder);
+  if (a.words.empty())
+    throw t.error("agent", "empty; allowed: a command line, e.g. \"ssh -o BatchMode=yes\"");
   // ssh passes no signal to the remote command: stopped through its stdin.
-  const std::string stop_default = fs::path(exe).filename() == "ssh" ? "stdin" : "signal";
+  const std::string stop_default = fs::path(a.words.front()).filename() == "ssh" ? "stdin" : "signal";
   a.stop = t.choice_or("agent_stop", stop_default, {"signal", "stdin"}) == "signal" ? AgentStop::signal
                                                                                     : AgentStop::stdin_closed;
   return a;
 }
 
-HostRole read_role(const config::Table& root, const std::string& role, const fs::path& folder, const Agent& agent) {
+HostRole read_role(const config::Table& root, const std::string& role, const fs::path& folder,
+                   const Agent& agent) {
   const config::Table t = root.table(role);
   HostRole r;
   r.role = role;
   r.host = t.string("host");
   if (!plain_host(r.host)) {
-    throw t.error("host", "\"" + r.host + "\" is not a host name or address (letters, digits, '.', '-', '_')");
+    throw t.error("host",
+                  "\"" + r.host + "\" is not a host name or address (letters, digits, '.', '-', '_')");
   }
   r.address = t.string("address");
   in_addr a{};
-  if (!ipv4(r.address, a)) throw t.error("address", "\"" + r.address + "\" is not an IPv4 address (a.b.c.d)");
+  if (!ipv4(r.address, a))
+    throw t.error("address", "\"" + r.address + "\" is not an IPv4 address (a.b.c.d)");
   r.dds_config = t.file_path("dds_config").lexically_normal().string();
   r.agent = read_agent(t, folder, agent);
   return r;
@@ -98,37 +123,45 @@ HostRole read_role(const config::Table& root, const std::string& role, const fs:
 
 std::vector<ClusterNode> load_mpi_hostfile(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) throw config::ConfigError(file.string() + ": cannot read the Open MPI hostfile");
+  if (!in)
+    throw config::ConfigError(file.string() + ": cannot read the Open MPI hostfile");
   std::vector<ClusterNode> nodes;
   std::set<std::string> seen;
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
     ++line_no;
     const auto hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
+    if (hash != std::string::npos)
+      line.erase(hash);
     const std::vector<std::string> w = split_words(line);
-    if (w.empty()) continue;
+    if (w.empty())
+      continue;
     const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
     ClusterNode n;
     n.host = w[0];
-    if (!plain_host(n.host)) throw config::ConfigError(where + "\"" + n.host + "\" is not a host name or address");
-    if (!seen.insert(n.host).second) throw config::ConfigError(where + "host " + n.host + " is listed twice");
+    if (!plain_host(n.host))
+      throw config::ConfigError(where + "\"" + n.host + "\" is not a host name or address");
+    if (!seen.insert(n.host).second)
+      throw config::ConfigError(where + "host " + n.host + " is listed twice");
     for (std::size_t i = 1; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
       const std::string key = w[i].substr(0, eq);
       const std::string value = eq == std::string::npos ? "" : w[i].substr(eq + 1);
       if (key != "slots" && key != "max_slots") {
-        throw config::ConfigError(where + "\"" + w[i] + "\": allowed: slots=N, max_slots=N (N an integer 1-1024)");
+        throw config::ConfigError(where + "\"" + w[i] +
+                                  "\": allowed: slots=N, max_slots=N (N an integer 1-1024)");
       }
       if (value.empty() || value.size() > 4 || value.find_first_not_of("0123456789") != std::string::npos ||
           std::stoi(value) < 1 || std::stoi(value) > 1024) {
         throw config::ConfigError(where + key + ": \"" + value + "\" is not an integer 1-1024");
       }
-      if (key == "slots") n.slots = std::stoi(value);
+      if (key == "slots")
+        n.slots = std::stoi(value);
     }
     nodes.push_back(n);
   }
-  if (nodes.empty()) throw config::ConfigError(file.string() + ": lists no node (lines \"HOST slots=N\")");
+  if (nodes.empty())
+    throw config::ConfigError(file.string() + ": lists no node (lines \"HOST slots=N\")");
   return nodes;
 }
 
@@ -160,24 +193,16 @@ Hosts load_hosts(const fs::path& file) {
     throw c.error("network", h.network + " does not hold the bridge's address " + h.bridge.address +
                                  " (bridge.address): mpirun's daemons reach it there");
   }
-  // mpirun calls its agent as ssh is called: one string.
-  std::ostringstream words;
-  for (std::size_t i = 0; i < agent.words.size(); ++i) words << (i ? " " : "") << agent.words[i];
-  h.mpi_agent = c.string_or("agent", words.str());
-  {
-    std::vector<std::string> w = split_words(h.mpi_agent);
-    if (w.empty()) throw c.error("agent", "empty; allowed: a command line (mpirun's plm_rsh_agent)");
-    if (w.front().find('/') != std::string::npos && fs::path(w.front()).is_relative()) {
-      w.front() = (folder / w.front()).lexically_normal().string();
-      std::ostringstream j;
-      for (std::size_t i = 0; i < w.size(); ++i) j << (i ? " " : "") << w[i];
-      h.mpi_agent = j.str();
-    }
-  }
+  // mpirun's plm_rsh_agent: one string, called as ssh is.
+  const std::vector<std::string> mpi_agent = command_words(c.string_or("agent", joined(agent.words)), folder);
+  if (mpi_agent.empty())
+    throw c.error("agent", "empty; allowed: a command line (mpirun's plm_rsh_agent)");
+  h.mpi_agent = joined(mpi_agent);
   // Further MCA parameters, "NAME VALUE" pairs (e.g. pinned TCP port ranges).
   const std::vector<std::string> mca = split_words(c.string_or("mca", ""));
   if (mca.size() % 2 != 0) {
-    throw c.error("mca", "\"" + c.string("mca") + "\": allowed: pairs \"NAME VALUE ...\" of Open MPI MCA parameters");
+    throw c.error(
+        "mca", "\"" + c.string("mca") + "\": allowed: pairs \"NAME VALUE ...\" of Open MPI MCA parameters");
   }
   for (std::size_t i = 0; i < mca.size(); i += 2) {
     h.mpi_params.insert(h.mpi_params.end(), {"--mca", mca[i], mca[i + 1]});
@@ -192,20 +217,24 @@ Hosts load_hosts(const fs::path& file) {
 }
 
 std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789/._-=:,+@%") ==
-                        std::string::npos) {
+  if (!s.empty() &&
+      s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789/._-=:,+@%") ==
+          std::string::npos) {
     return s;
   }
   std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : s)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
 std::vector<std::string> role_env(const HostRole& r, const std::vector<std::string>& extra) {
   std::vector<std::string> env = {"CYCLONEDDS_URI=file://" + r.dds_config};
-  for (const auto& e : extra) env.push_back(e);
+  for (const auto& e : extra)
+    env.push_back(e);
   for (char** e = environ; *e != nullptr; ++e) {
-    if (std::strncmp(*e, "PILCFD_", 7) == 0) env.emplace_back(*e);
+    if (std::strncmp(*e, "PILCFD_", 7) == 0)
+      env.emplace_back(*e);
   }
   return env;
 }
@@ -213,7 +242,8 @@ std::vector<std::string> role_env(const HostRole& r, const std::vector<std::stri
 std::vector<std::string> remote_command(const HostRole& r, const std::vector<std::string>& argv,
                                         const std::vector<std::string>& env, const fs::path& cwd) {
   std::string line = "cd " + shell_quote(cwd.string()) + " && exec env";
-  for (const auto& e : env) line += " " + shell_quote(e);
+  for (const auto& e : env)
+    line += " " + shell_quote(e);
   if (r.agent.stop == AgentStop::stdin_closed) {
     // The agent passes no signal: the command runs in the background of a
     // shell that sends it SIGTERM when the agent's connection closes (its
@@ -222,12 +252,14 @@ std::vector<std::string> remote_command(const HostRole& r, const std::vector<std
     // (A background job's stdin is /dev/null in a shell without job
     // control: the watcher reads the agent's stdin through fd 3.)
     line += " sh -c " +
-            shell_quote("exec 3<&0; trap 'kill -TERM $p 2>/dev/null' TERM INT HUP; \"$@\" </dev/null 3<&- & p=$!; "
-                        "{ cat <&3 >/dev/null; kill -TERM $p 2>/dev/null; } >/dev/null 2>&1 & exec 3<&-; "
-                        "s=0; while kill -0 $p 2>/dev/null; do wait $p; s=$?; done; exit $s") +
+            shell_quote(
+                "exec 3<&0; trap 'kill -TERM $p 2>/dev/null' TERM INT HUP; \"$@\" </dev/null 3<&- & p=$!; "
+                "{ cat <&3 >/dev/null; kill -TERM $p 2>/dev/null; } >/dev/null 2>&1 & exec 3<&-; "
+                "s=0; while kill -0 $p 2>/dev/null; do wait $p; s=$?; done; exit $s") +
             " pilcfd-remote";
   }
-  for (const auto& a : argv) line += " " + shell_quote(a);
+  for (const auto& a : argv)
+    line += " " + shell_quote(a);
   std::vector<std::string> cmd = r.agent.words;
   cmd.push_back(r.host);
   cmd.push_back(line);
@@ -236,11 +268,14 @@ std::vector<std::string> remote_command(const HostRole& r, const std::vector<std
 
 void write_job_hostfile(const Hosts& h, const fs::path& file) {
   std::ofstream out(file);
-  out << "# the CFD job of pilcfd run --hosts " << h.file.string() << ": the bridge (rank 0) on the bridge host, "
+  out << "# the CFD job of pilcfd run --hosts " << h.file.string()
+      << ": the bridge (rank 0) on the bridge host, "
       << "the solver ranks on the nodes of " << h.mpi_hostfile.string() << "\n";
   out << h.bridge.address << " slots=1\n";
-  for (const auto& n : h.nodes) out << n.host << " slots=" << n.slots << "\n";
-  if (!out.flush()) throw std::runtime_error(file.string() + ": cannot write the CFD job's hostfile");
+  for (const auto& n : h.nodes)
+    out << n.host << " slots=" << n.slots << "\n";
+  if (!out.flush())
+    throw std::runtime_error(file.string() + ": cannot write the CFD job's hostfile");
 }
 
 std::vector<std::string> mpirun_command(const Hosts& h, const fs::path& job_hostfile,
@@ -249,15 +284,18 @@ std::vector<std::string> mpirun_command(const Hosts& h, const fs::path& job_host
   std::vector<std::string> cmd = {"mpirun", "--oversubscribe", "--hostfile", job_hostfile.string(),
                                   // mpirun's daemons on the nodes, started through the agent, one by one
                                   // from the bridge host (no tree spawn: a node need not reach another).
-                                  "--mca", "plm_rsh_agent", h.mpi_agent, "--mca", "plm_rsh_no_tree_spawn", "1",
+                                  "--mca", "plm_rsh_agent", h.mpi_agent, "--mca", "plm_rsh_no_tree_spawn",
+                                  "1",
                                   // shared memory within a host, TCP on the lab network only
                                   "--mca", "btl", "self,vader,tcp", "--mca", "btl_tcp_if_include", h.network,
                                   "--mca", "oob_tcp_if_include", h.network};
-  for (const auto& p : h.mpi_params) cmd.push_back(p);
+  for (const auto& p : h.mpi_params)
+    cmd.push_back(p);
   cmd.insert(cmd.end(), {"-np", "1", "--host", h.bridge.address});
   cmd.insert(cmd.end(), bridge_argv.begin(), bridge_argv.end());
   std::string nodes;
-  for (const auto& n : h.nodes) nodes += (nodes.empty() ? "" : ",") + n.host + ":" + std::to_string(n.slots);
+  for (const auto& n : h.nodes)
+    nodes += (nodes.empty() ? "" : ",") + n.host + ":" + std::to_string(n.slots);
   cmd.insert(cmd.end(), {":", "-np", std::to_string(ranks), "--host", nodes});
   cmd.insert(cmd.end(), solver_argv.begin(), solver_argv.end());
   return cmd;
@@ -269,17 +307,21 @@ namespace {
 // exit status (-1: did not end in time, killed) and output.
 int run_captured(const std::vector<std::string>& argv, double timeout_s, std::string& output) {
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  if (pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   std::vector<std::string> store = argv;
   std::vector<char*> args;
-  for (auto& a : store) args.push_back(a.data());
+  for (auto& a : store)
+    args.push_back(a.data());
   args.push_back(nullptr);
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
+  if (pid < 0)
+    throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
   if (pid == 0) {
     setpgid(0, 0);
     const int devnull = open("/dev/null", O_RDONLY);
-    if (devnull >= 0) dup2(devnull, STDIN_FILENO);
+    if (devnull >= 0)
+      dup2(devnull, STDIN_FILENO);
     dup2(fds[1], STDOUT_FILENO);
     dup2(fds[1], STDERR_FILENO);
     execvp(args[0], args.data());
@@ -296,8 +338,10 @@ int run_captured(const std::vector<std::string>& argv, double timeout_s, std::st
     if (poll(&p, 1, 100) > 0) {
       char buf[4096];
       const ssize_t n = read(fds[0], buf, sizeof buf);
-      if (n <= 0) open_fd = false;
-      else output.append(buf, static_cast<std::size_t>(n));
+      if (n <= 0)
+        open_fd = false;
+      else
+        output.append(buf, static_cast<std::size_t>(n));
     }
   }
   close(fds[0]);
@@ -314,38 +358,44 @@ int run_captured(const std::vector<std::string>& argv, double timeout_s, std::st
 }  // namespace
 
 void check_hosts(const Hosts& h, const fs::path& dir, const std::vector<std::string>& sim_programs,
-                 const std::vector<std::string>& bridge_programs, const std::vector<std::string>& node_programs,
-                 bool monitor, double timeout_s) {
+                 const std::vector<std::string>& bridge_programs,
+                 const std::vector<std::string>& node_programs, bool monitor, double timeout_s) {
   // A file written here, read on each host: the run folder is shared.
   std::random_device rd;
   const std::string token = std::to_string(rd()) + "-" + std::to_string(getpid());
   const fs::path token_file = dir / ".pilcfd-hosts-check";
-  {
-    std::ofstream(token_file) << token << "\n";
-  }
+  { std::ofstream(token_file) << token << "\n"; }
   struct Probe {
     std::string what;  // "sim host 'sim'"
     std::vector<std::string> agent;
     std::string host;
-    std::vector<std::string> files;       // readable
-    std::vector<std::string> programs;    // executable
+    std::vector<std::string> files;     // readable
+    std::vector<std::string> programs;  // executable
   };
   std::vector<Probe> probes;
   auto role_probe = [&](const HostRole& r, const std::vector<std::string>& programs) {
-    probes.push_back({r.role + " host '" + r.host + "' (" + r.role + ".host)", r.agent.words, r.host, {r.dds_config},
+    probes.push_back({r.role + " host '" + r.host + "' (" + r.role + ".host)",
+                      r.agent.words,
+                      r.host,
+                      {r.dds_config},
                       programs});
   };
   role_probe(h.sim, sim_programs);
-  if (monitor) role_probe(h.monitor, {});
+  if (monitor)
+    role_probe(h.monitor, {});
   role_probe(h.bridge, bridge_programs);
   for (const auto& n : h.nodes) {
-    probes.push_back({"cluster node '" + n.host + "' (" + h.mpi_hostfile.string() + ")", split_words(h.mpi_agent),
-                      n.host, {}, node_programs});
+    probes.push_back({"cluster node '" + n.host + "' (" + h.mpi_hostfile.string() + ")",
+                      split_words(h.mpi_agent),
+                      n.host,
+                      {},
+                      node_programs});
   }
   std::string problems;
   for (const Probe& p : probes) {
-    std::string script = "test \"$(cat " + shell_quote(token_file.string()) + " 2>/dev/null)\" = " + shell_quote(token) +
-                         " || echo " + shell_quote("the run folder " + dir.string() + " is not visible there") + ";";
+    std::string script = "test \"$(cat " + shell_quote(token_file.string()) +
+                         " 2>/dev/null)\" = " + shell_quote(token) + " || echo " +
+                         shell_quote("the run folder " + dir.string() + " is not visible there") + ";";
     for (const auto& f : p.files) {
       script += " test -r " + shell_quote(f) + " || echo " + shell_quote("cannot read " + f) + ";";
     }
@@ -358,21 +408,25 @@ void check_hosts(const Hosts& h, const fs::path& dir, const std::vector<std::str
     argv.push_back(script);
     std::string out;
     const int rc = run_captured(argv, timeout_s, out);
-    while (!out.empty() && out.back() == '\n') out.pop_back();
+    while (!out.empty() && out.back() == '\n')
+      out.pop_back();
     if (rc == -1) {
-      problems += "\n  " + p.what + ": the agent did not answer within " + std::to_string(static_cast<int>(timeout_s)) + " s";
+      problems += "\n  " + p.what + ": the agent did not answer within " +
+                  std::to_string(static_cast<int>(timeout_s)) + " s";
     } else if (rc != 0) {
       problems += "\n  " + p.what + ": the agent failed (exit status " + std::to_string(rc) + "): " + out;
     } else if (!out.empty()) {
       std::string lines;
-      for (char ch : out) lines += ch == '\n' ? std::string("; ") : std::string(1, ch);
+      for (char ch : out)
+        lines += ch == '\n' ? std::string("; ") : std::string(1, ch);
       problems += "\n  " + p.what + ": " + lines;
     }
   }
   std::error_code ec;
   fs::remove(token_file, ec);
   if (!problems.empty()) {
-    throw std::runtime_error(h.file.string() + ": not every host can run its part (the run folder, the scenario and "
+    throw std::runtime_error(h.file.string() +
+                             ": not every host can run its part (the run folder, the scenario and "
                              "the programs must have the same paths on every host: a shared filesystem):" +
                              problems);
   }

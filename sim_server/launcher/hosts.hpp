@@ -29,7 +29,7 @@ namespace pilcfd::launcher {
 
 // How a stop reaches a process started through an agent.
 enum class AgentStop {
-  signal,  // the agent execs into the command: a signal to it is a signal to the command
+  signal,        // the agent execs into the command: a signal to it is a signal to the command
   stdin_closed,  // the agent (ssh) passes no signal: the command is stopped when its stdin closes
 };
 
@@ -55,10 +55,10 @@ struct ClusterNode {
 struct Hosts {
   std::filesystem::path file;  // the hosts file, absolute
   HostRole sim, monitor, bridge;
-  std::filesystem::path mpi_hostfile;  // the cluster's solver nodes (Open MPI hostfile)
-  std::vector<ClusterNode> nodes;      // read from it
-  std::string network;                 // CIDR of the lab network: btl_tcp_if_include, oob_tcp_if_include
-  std::string mpi_agent;               // plm_rsh_agent: how mpirun reaches the nodes
+  std::filesystem::path mpi_hostfile;   // the cluster's solver nodes (Open MPI hostfile)
+  std::vector<ClusterNode> nodes;       // read from it
+  std::string network;                  // CIDR of the lab network: btl_tcp_if_include, oob_tcp_if_include
+  std::string mpi_agent;                // plm_rsh_agent: how mpirun reaches the nodes
   std::vector<std::string> mpi_params;  // cluster.mca: further "--mca NAME VALUE" triples, flattened
 };
 
@@ -76,7 +76,8 @@ std::string shell_quote(const std::string& s);
 // The local command line that runs `argv` on `r`'s host in `cwd` with `env`
 // ("NAME=value", role_env) set there.
 std::vector<std::string> remote_command(const HostRole& r, const std::vector<std::string>& argv,
-                                        const std::vector<std::string>& env, const std::filesystem::path& cwd);
+                                        const std::vector<std::string>& env,
+                                        const std::filesystem::path& cwd);
 
 // The environment a process on `r`'s host gets: CYCLONEDDS_URI from its
 // dds_config, then `extra` and every PILCFD_* variable of
@@ -93,13 +94,16 @@ std::vector<std::string> mpirun_command(const Hosts& h, const std::filesystem::p
 // The CFD job's hostfile: the bridge host (one slot) and the cluster's nodes.
 void write_job_hostfile(const Hosts& h, const std::filesystem::path& file);
 
-// Before anything starts: on every host of the run (through its agent), the
-// run folder `dir` is visible (a file written here is read there) and each
-// of `programs` is executable, the role's DDS configuration readable.
-// Throws std::runtime_error naming the hosts file, the host and what is
-// missing. Waits at most `timeout_s` per host.
-void check_hosts(const Hosts& h, const std::filesystem::path& dir, const std::vector<std::string>& sim_programs,
-                 const std::vector<std::string>& bridge_programs, const std::vector<std::string>& node_programs,
-                 bool monitor, double timeout_s = 30.0);
+// Before anything starts: on every host of the run (through its agent: the
+// sim's, with `monitor` the monitor's, the bridge's, each cluster node's
+// through the cluster's agent) the run folder `dir` is visible (a file
+// written here is read back there), the role's DDS configuration readable
+// and its programs (`sim_programs`, `bridge_programs`, `node_programs`)
+// executable. Throws std::runtime_error naming the hosts file, each host and
+// what it lacks. Waits at most `timeout_s` per host.
+void check_hosts(const Hosts& h, const std::filesystem::path& dir,
+                 const std::vector<std::string>& sim_programs,
+                 const std::vector<std::string>& bridge_programs,
+                 const std::vector<std::string>& node_programs, bool monitor, double timeout_s = 30.0);
 
 }  // namespace pilcfd::launcher

@@ -35,6 +35,10 @@
 //     seconds and the CFD's figures merged in, and `passed` true only when
 //     the run's exit status is 0; written into place atomically, or (a full
 //     disk) not at all, with a message on stderr.
+// With --hosts (hosts.hpp) each child of a run starts on its host of a lab
+// through its agent (the CFD side as mpirun on the bridge host, its ranks on
+// the cluster's nodes), and step 1 also has every host read a file back from
+// the run folder, which must be shared.
 // The run folder also holds the sim's timeseries.csv and plots, the CFD's
 // log, cfd_bridge.json and slices under cfd/, monitor.json, and one log per
 // process.

@@ -41,12 +41,31 @@ const std::string k_scenario = (k_source / "scenarios/hover_ige_1R_smoke.toml").
 const std::string k_run_lab = (k_source / "deploy/lab/run-lab.sh").string();
 const std::string k_netns = (k_source / "deploy/lab/netns.sh").string();
 
+// A file's text; "" when it cannot be read (reading /proc of a process that
+// ends meanwhile throws).
 std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  try {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  } catch (const std::exception&) {
+    return "";
+  }
 }
+
+// Whatever ends a test (a failed ASSERT, an exception), a run-lab.sh still
+// running is stopped as a user would stop it (SIGTERM: it stops the run and
+// removes the lab), not killed, which would leave the lab and its run.
+struct StopsTheScriptOnExit {
+  pilcfd::test::PeerProcess& script;
+  ~StopsTheScriptOnExit() {
+    if (!script.exited()) {
+      script.send_signal(SIGTERM);
+      script.wait_exit(60s);
+    }
+  }
+};
 
 // Output of a shell command line (stderr joined), its exit status in `rc`.
 std::string shell(const std::string& cmd, int& rc) {
@@ -57,7 +76,8 @@ std::string shell(const std::string& cmd, int& rc) {
     return out;
   }
   char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;) out.append(buf, n);
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;)
+    out.append(buf, n);
   const int st = pclose(f);
   rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return out;
@@ -70,21 +90,23 @@ std::vector<std::string> lab_namespaces(const std::string& lab) {
   std::vector<std::string> out;
   for (std::string l; std::getline(in, l);) {
     const std::string name = l.substr(0, l.find(' '));
-    if (name.rfind(lab + "-", 0) == 0) out.push_back(name);
+    if (name.rfind(lab + "-", 0) == 0)
+      out.push_back(name);
   }
   return out;
 }
 
 std::string command_line(pid_t pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/cmdline");
-  std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  for (char& c : cmd) c = c == '\0' ? ' ' : c;
+  std::string cmd = read_text("/proc/" + std::to_string(pid) + "/cmdline");
+  for (char& c : cmd)
+    c = c == '\0' ? ' ' : c;
   return cmd;
 }
 
 std::string comm(pid_t pid) {
   std::string c = read_text("/proc/" + std::to_string(pid) + "/comm");
-  while (!c.empty() && c.back() == '\n') c.pop_back();
+  while (!c.empty() && c.back() == '\n')
+    c.pop_back();
   return c;
 }
 
@@ -94,13 +116,17 @@ std::vector<pid_t> processes_with(const std::string& needle) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator("/proc", ec)) {
     const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (name.find_first_not_of("0123456789") != std::string::npos)
+      continue;
     const pid_t pid = static_cast<pid_t>(std::stol(name));
-    if (pid == getpid()) continue;
+    if (pid == getpid())
+      continue;
     const std::string stat = read_text(e.path() / "stat");
     const auto close = stat.rfind(')');
-    if (close == std::string::npos || stat.size() < close + 3 || stat[close + 2] == 'Z') continue;
-    if (command_line(pid).find(needle) != std::string::npos) out.push_back(pid);
+    if (close == std::string::npos || stat.size() < close + 3 || stat[close + 2] == 'Z')
+      continue;
+    if (command_line(pid).find(needle) != std::string::npos)
+      out.push_back(pid);
   }
   return out;
 }
@@ -128,7 +154,9 @@ class NamespaceLab : public ::testing::Test {
     const std::string probe = "pilcfd-probe-" + std::to_string(getpid());
     int rc = 0;
     shell("ip netns add " + probe, rc);
-    if (rc != 0) GTEST_SKIP() << "network namespaces are not permitted here (ip netns add failed): the lab tests need root";
+    if (rc != 0)
+      GTEST_SKIP()
+          << "network namespaces are not permitted here (ip netns add failed): the lab tests need root";
     shell("ip netns del " + probe, rc);
     // A private DDS domain for the loopback run beside other tests; the
     // lab's own traffic never meets theirs.
@@ -136,7 +164,9 @@ class NamespaceLab : public ::testing::Test {
     setenv("PILCFD_LAUNCHER", PILCFD_LAUNCHER, 1);
   }
   // A lab name and a run folder of this test's own.
-  std::string lab(const std::string& tag) const { return "pilcfdt" + std::to_string(getpid() % 100000) + tag; }
+  std::string lab(const std::string& tag) const {
+    return "pilcfdt" + std::to_string(getpid() % 100000) + tag;
+  }
   std::string out_dir(const std::string& tag) const {
     const std::string d = ::testing::TempDir() + "pilcfd_lab_" + std::to_string(getpid()) + "_" + tag;
     fs::remove_all(d);
@@ -153,27 +183,35 @@ class NamespaceLab : public ::testing::Test {
   }
 };
 
-// run-lab.sh SCENARIO --out OUT --no-plots in lab `name`; while it runs,
+// run-lab.sh SCENARIO --out OUT --no-plots --monitor in lab `name`; while it runs,
 // which lab host each of the run's programs is in.
 LabRun fly_in_lab(const std::string& name, const std::string& out) {
   setenv("PILCFD_LAB", name.c_str(), 1);
-  pilcfd::test::PeerProcess script("/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+  pilcfd::test::PeerProcess script("/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario,
+                                               "--out", out, "--no-plots", "--monitor"});
+  const StopsTheScriptOnExit stops{script};
   LabRun r;
   const auto until = std::chrono::steady_clock::now() + 240s;
   while (!script.exited() && std::chrono::steady_clock::now() < until) {
     std::map<ino_t, std::string> host_of_ns;
     for (const std::string& h : k_hosts) {
-      if (const ino_t ns = net_namespace("/run/netns/" + name + "-" + h)) host_of_ns[ns] = h;
+      if (const ino_t ns = net_namespace("/run/netns/" + name + "-" + h))
+        host_of_ns[ns] = h;
     }
     for (pid_t pid : processes_with(out)) {
       const std::string c = comm(pid);
-      for (const char* program : {"pilcfd-sim", "pilcfd-cfd-brid", "pilcfd-cfd-solv", "mpirun"}) {
-        if (c != program) continue;
+      for (const char* program :
+           {"pilcfd-sim", "pilcfd-monitor", "pilcfd-cfd-brid", "pilcfd-cfd-solv", "mpirun"}) {
+        if (c != program)
+          continue;
         const ino_t ns = net_namespace("/proc/" + std::to_string(pid) + "/ns/net");
-        if (ns == 0) continue;  // it ended meanwhile
+        if (ns == 0)
+          continue;  // it ended meanwhile
         const auto h = host_of_ns.find(ns);
-        if (h != host_of_ns.end()) r.hosts_of[program].insert(h->second);
-        else r.outside.insert(program);
+        if (h != host_of_ns.end())
+          r.hosts_of[program].insert(h->second);
+        else
+          r.outside.insert(program);
       }
     }
     script.wait_for_line("\x01 never printed", 200ms);
@@ -190,7 +228,8 @@ std::pair<long long, long long> link_bytes(const std::string& output, const std:
     std::istringstream w(l);
     std::string tag, h, slash;
     long long rx = -1, tx = -1;
-    if (w >> tag >> h >> rx >> slash >> tx && tag == "run-lab.sh:" && h == host && slash == "/") return {rx, tx};
+    if (w >> tag >> h >> rx >> slash >> tx && tag == "run-lab.sh:" && h == host && slash == "/")
+      return {rx, tx};
   }
   return {-1, -1};
 }
@@ -199,7 +238,8 @@ std::pair<long long, long long> link_bytes(const std::string& output, const std:
 std::vector<std::string> rows_but_wall(const fs::path& csv) {
   std::ifstream in(csv);
   std::vector<std::string> rows;
-  for (std::string l; std::getline(in, l);) rows.push_back(l.substr(0, l.rfind(',')));
+  for (std::string l; std::getline(in, l);)
+    rows.push_back(l.substr(0, l.rfind(',')));
   return rows;
 }
 
@@ -214,6 +254,7 @@ TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabBitForBitAsOnLoopback) {
   EXPECT_TRUE(lab_run.outside.empty()) << "a program of the run ran outside the lab";
   using Hosts = std::set<std::string>;
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-sim"), Hosts{"sim"});
+  EXPECT_EQ(lab_run.hosts_of.at("pilcfd-monitor"), Hosts{"sim"});  // beside the sim (hosts.netns.toml)
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-cfd-brid"), Hosts{"bridge"});
   EXPECT_EQ(lab_run.hosts_of.at("mpirun"), Hosts{"bridge"});
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-cfd-solv"), (Hosts{"node1", "node2"}));
@@ -235,6 +276,9 @@ TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabBitForBitAsOnLoopback) {
   EXPECT_EQ(s["answered_exchanges"].get<int>(), 150);
   EXPECT_EQ(s["unanswered_exchanges"].get<int>(), 0);
   EXPECT_EQ(s["cfd_fallbacks"].get<int>(), 0);
+  // The monitor, on the sim's host, saw the flight's exchanges.
+  const nlohmann::json m = nlohmann::json::parse(read_text(out + "/monitor.json"));
+  EXPECT_GT(m["exchange_round_trip_ms"]["count"].get<int>(), 100) << m.dump(2);
 
   // The same scenario on loopback: the same flight.
   const std::string loop = out_dir("loopback");
@@ -244,7 +288,8 @@ TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabBitForBitAsOnLoopback) {
   const std::vector<std::string> b = rows_but_wall(loop + "/timeseries.csv");
   ASSERT_EQ(a.size(), 301u);
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "row " << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(a[i], b[i]) << "row " << i;
   const nlohmann::json l = nlohmann::json::parse(read_text(loop + "/summary.json"));
   EXPECT_EQ(s["mean_disk_downwash_mps"], l["mean_disk_downwash_mps"]);
   EXPECT_EQ(s["max_position_error_ft"], l["max_position_error_ft"]);
@@ -256,7 +301,8 @@ bool wait_until_flying(const std::string& out, pilcfd::test::PeerProcess& script
   while (std::chrono::steady_clock::now() < until && !script.exited()) {
     std::error_code ec;
     const auto size = fs::file_size(out + "/sim/timeseries.csv.partial", ec);
-    if (!ec && size > 20000) return true;
+    if (!ec && size > 20000)
+      return true;
     script.wait_for_line("\x01 never printed", 100ms);
   }
   return false;
@@ -267,7 +313,8 @@ bool wait_until_flying(const std::string& out, pilcfd::test::PeerProcess& script
 bool none_left(const std::string& out) {
   const auto until = std::chrono::steady_clock::now() + 20s;
   while (!processes_with(out).empty()) {
-    if (std::chrono::steady_clock::now() > until) return false;
+    if (std::chrono::steady_clock::now() > until)
+      return false;
     std::this_thread::sleep_for(200ms);
   }
   return true;
@@ -277,7 +324,9 @@ TEST_F(NamespaceLab, ARunStoppedMidWayLeavesNoNamespaceAndNoProcess) {
   {  // a SIGTERM to the script: the launcher stops the run, the lab goes
     const std::string out = out_dir("term");
     setenv("PILCFD_LAB", lab("b").c_str(), 1);
-    pilcfd::test::PeerProcess script("/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+    pilcfd::test::PeerProcess script(
+        "/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+    const StopsTheScriptOnExit stops{script};
     ASSERT_TRUE(wait_until_flying(out, script)) << script.output();
     script.send_signal(SIGTERM);
     EXPECT_EQ(script.wait_exit(60s), 143) << script.output();
@@ -292,16 +341,22 @@ TEST_F(NamespaceLab, ARunStoppedMidWayLeavesNoNamespaceAndNoProcess) {
      // (PR_SET_PDEATHSIG), the script removes the lab
     const std::string out = out_dir("kill");
     setenv("PILCFD_LAB", lab("c").c_str(), 1);
-    pilcfd::test::PeerProcess script("/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+    pilcfd::test::PeerProcess script(
+        "/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+    const StopsTheScriptOnExit stops{script};
     ASSERT_TRUE(wait_until_flying(out, script)) << script.output();
     pid_t launcher = -1;
     for (pid_t p : processes_with(out)) {
-      if (comm(p) == "pilcfd") launcher = p;
+      if (comm(p) == "pilcfd")
+        launcher = p;
     }
     ASSERT_GT(launcher, 0);
     ASSERT_EQ(kill(launcher, SIGKILL), 0);
     EXPECT_EQ(script.wait_exit(60s), 137) << script.output();
     EXPECT_TRUE(lab_namespaces(lab("c")).empty());
     EXPECT_TRUE(none_left(out));
+    // Every process ended on its own (mpirun's daemons too): none was left
+    // for run-lab.sh to kill.
+    EXPECT_EQ(script.output().find("processes left in the lab"), std::string::npos) << script.output();
   }
 }

@@ -15,8 +15,8 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "child_process.hpp"
@@ -29,7 +29,8 @@ using namespace std::chrono_literals;
 namespace {
 
 fs::path fresh_dir(const std::string& tag) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("pilcfd_hosts_" + std::to_string(getpid()) + "_" + tag);
+  const fs::path d =
+      fs::path(::testing::TempDir()) / ("pilcfd_hosts_" + std::to_string(getpid()) + "_" + tag);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -37,7 +38,8 @@ fs::path fresh_dir(const std::string& tag) {
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
-  if (p.extension() == ".sh") fs::permissions(p, fs::perms::owner_all, fs::perm_options::add);
+  if (p.extension() == ".sh")
+    fs::permissions(p, fs::perms::owner_all, fs::perm_options::add);
 }
 
 const std::string k_good = R"(
@@ -85,16 +87,19 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 std::pair<int, std::string> run_holding_stdin(const std::vector<std::string>& cmd,
                                               std::optional<std::chrono::milliseconds> close_after) {
   int in[2], out[2];
-  if (pipe(in) != 0 || pipe(out) != 0) return {-1, "pipe"};
+  if (pipe(in) != 0 || pipe(out) != 0)
+    return {-1, "pipe"};
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(in[0], STDIN_FILENO);
     dup2(out[1], STDOUT_FILENO);
     dup2(out[1], STDERR_FILENO);
-    for (int fd : {in[0], in[1], out[0], out[1]}) close(fd);
+    for (int fd : {in[0], in[1], out[0], out[1]})
+      close(fd);
     std::vector<std::string> store = cmd;
     std::vector<char*> argv;
-    for (auto& a : store) argv.push_back(a.data());
+    for (auto& a : store)
+      argv.push_back(a.data());
     argv.push_back(nullptr);
     execvp(argv[0], argv.data());
     _exit(127);
@@ -107,11 +112,13 @@ std::pair<int, std::string> run_holding_stdin(const std::vector<std::string>& cm
   }
   std::string text;
   char buf[4096];
-  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<std::size_t>(n));
   close(out[0]);
   int st = 0;
   waitpid(pid, &st, 0);
-  if (!close_after) close(in[1]);
+  if (!close_after)
+    close(in[1]);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), text};
 }
 
@@ -160,10 +167,14 @@ TEST(Hosts, RefusesABadFileNamingTheFileTheKeyAndWhatIsAllowed) {
   };
   const std::vector<Case> cases = {
       {replaced(k_good, "host = \"fdm\"\n", ""), "node1\n", "sim.host"},
-      {replaced(k_good, "192.168.10.3", "192.168.10.300"), "node1\n", "bridge.address: \"192.168.10.300\" is not an IPv4 address"},
-      {replaced(k_good, "192.168.10.3", "10.0.0.3"), "node1\n", "cluster.network: 192.168.10.0/24 does not hold the bridge's address"},
-      {replaced(k_good, "192.168.10.0/24", "192.168.10.0"), "node1\n", "cluster.network: \"192.168.10.0\" is not an IPv4 network"},
-      {replaced(k_good, "host = \"fdm\"", "host = \"fdm; rm -rf /\""), "node1\n", "sim.host: \"fdm; rm -rf /\" is not a host name"},
+      {replaced(k_good, "192.168.10.3", "192.168.10.300"), "node1\n",
+       "bridge.address: \"192.168.10.300\" is not an IPv4 address"},
+      {replaced(k_good, "192.168.10.3", "10.0.0.3"), "node1\n",
+       "cluster.network: 192.168.10.0/24 does not hold the bridge's address"},
+      {replaced(k_good, "192.168.10.0/24", "192.168.10.0"), "node1\n",
+       "cluster.network: \"192.168.10.0\" is not an IPv4 network"},
+      {replaced(k_good, "host = \"fdm\"", "host = \"fdm; rm -rf /\""), "node1\n",
+       "sim.host: \"fdm; rm -rf /\" is not a host name"},
       {"agent_stop = \"maybe\"\n" + k_good, "node1\n", "agent_stop"},
       {k_good + "mca = \"btl_tcp_port_min_v4\"\n", "node1\n", "cluster.mca"},
       {k_good + "colour = \"red\"\n", "node1\n", "cluster.colour"},
@@ -184,13 +195,16 @@ TEST(Hosts, TheCommandLinesSurviveTheRemoteShell) {
   // An agent with ssh's contract: the words after HOST joined and run by sh.
   write(dir / "agent.sh", "#!/bin/sh\nshift\nexec sh -c \"$*\"\n");
   for (const char* stop : {"signal", "stdin"}) {
-    const Hosts h = load_hosts(hosts_file(dir, "agent = \"./agent.sh\"\nagent_stop = \"" + std::string(stop) + "\"\n" + k_good));
-    const std::vector<std::string> argv = {"/bin/sh", "-c", "printf '%s|' \"$PWD\" \"$CYCLONEDDS_URI\" \"$@\"", "sh",
-                                           "a b", "it's", "$HOME", "*"};
+    const Hosts h = load_hosts(
+        hosts_file(dir, "agent = \"./agent.sh\"\nagent_stop = \"" + std::string(stop) + "\"\n" + k_good));
+    const std::vector<std::string> argv = {
+        "/bin/sh", "-c", "printf '%s|' \"$PWD\" \"$CYCLONEDDS_URI\" \"$@\"", "sh", "a b", "it's",
+        "$HOME",   "*"};
     const std::vector<std::string> cmd = remote_command(h.sim, argv, role_env(h.sim, {"EXTRA=x y"}), dir);
     const auto [status, output] = run_holding_stdin(cmd, std::nullopt);
     EXPECT_EQ(status, 0) << stop << ": " << output;
-    EXPECT_NE(output.find(dir.string() + "|file://" + (dir / "cyclonedds-flight.xml").string() + "|a b|it's|$HOME|*|"),
+    EXPECT_NE(output.find(dir.string() + "|file://" + (dir / "cyclonedds-flight.xml").string() +
+                          "|a b|it's|$HOME|*|"),
               std::string::npos)
         << stop << ": " << output;
   }
@@ -204,9 +218,10 @@ TEST(Hosts, AnAgentThatPassesNoSignalStopsTheCommandWhenItsStdinCloses) {
   write(dir / "agent.sh", "#!/bin/sh\nshift\nexec setsid --wait sh -c \"$*\"\n");
   const Hosts h = load_hosts(hosts_file(dir, "agent = \"./agent.sh\"\nagent_stop = \"stdin\"\n" + k_good));
   // The command counts its own 50 ms naps until SIGTERM comes.
-  const std::vector<std::string> argv = {"/bin/sh", "-c",
-                                         "n=0; trap 'echo stopped by SIGTERM after $n naps; exit 7' TERM; echo running; "
-                                         "while :; do sleep 0.05; n=$((n + 1)); done"};
+  const std::vector<std::string> argv = {
+      "/bin/sh", "-c",
+      "n=0; trap 'echo stopped by SIGTERM after $n naps; exit 7' TERM; echo running; "
+      "while :; do sleep 0.05; n=$((n + 1)); done"};
   const auto t0 = std::chrono::steady_clock::now();
   const auto [status, output] = run_holding_stdin(remote_command(h.sim, argv, {}, dir), 1500ms);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -225,7 +240,8 @@ TEST(Hosts, AnAgentThatPassesNoSignalStopsTheCommandWhenItsStdinCloses) {
 TEST(Hosts, TheCfdJobPutsTheBridgeOnItsHostAndTheRanksOnTheNodes) {
   const fs::path dir = fresh_dir("mpirun");
   const Hosts h = load_hosts(hosts_file(dir, k_good + "mca = \"btl_tcp_port_min_v4 46000\"\n"));
-  const std::vector<std::string> cmd = mpirun_command(h, dir / "job.hostfile", {"bridge", "--case", "c"}, 3, {"solver"});
+  const std::vector<std::string> cmd =
+      mpirun_command(h, dir / "job.hostfile", {"bridge", "--case", "c"}, 3, {"solver"});
   auto at = [&](const std::string& w) { return std::find(cmd.begin(), cmd.end(), w) - cmd.begin(); };
   ASSERT_LT(at(":"), static_cast<long>(cmd.size()));
   EXPECT_EQ(cmd[at("plm_rsh_agent") + 1], "ssh -o BatchMode=yes");
@@ -247,10 +263,12 @@ TEST(Hosts, TheLauncherRefusesABadHostsFileBeforeAnythingStarts) {
   const fs::path dir = fresh_dir("launcher_bad");
   const fs::path file = hosts_file(dir, replaced(k_good, "192.168.10.3", "bridge-host"));
   const fs::path out = dir / "run";
-  auto p = pilcfd::test::with_messages(PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
-                                                         "--hosts", file.string(), "--out", out.string()});
+  auto p = pilcfd::test::with_messages(
+      PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
+                        "--hosts", file.string(), "--out", out.string()});
   EXPECT_EQ(p.wait_exit(30s), 2);
-  EXPECT_NE(p.output().find(file.string() + ": bridge.address: \"bridge-host\" is not an IPv4 address"), std::string::npos)
+  EXPECT_NE(p.output().find(file.string() + ": bridge.address: \"bridge-host\" is not an IPv4 address"),
+            std::string::npos)
       << p.output();
   EXPECT_FALSE(fs::exists(out));
 }
@@ -259,9 +277,11 @@ TEST(Hosts, TheLauncherRefusesAHostThatCannotSeeTheRunFolder) {
   // An agent whose "host" has its own /tmp (a mount namespace with an empty
   // tmpfs there): a host without the shared filesystem under the run folder.
   int rc = std::system("unshare -m true 2>/dev/null");
-  if (rc != 0) GTEST_SKIP() << "mount namespaces are not permitted here (unshare -m): needs root";
+  if (rc != 0)
+    GTEST_SKIP() << "mount namespaces are not permitted here (unshare -m): needs root";
   const fs::path dir = fresh_dir("launcher_unshared");
-  write(dir / "agent.sh", "#!/bin/sh\nshift\nexec unshare -m sh -c 'mount -t tmpfs none /tmp && exec sh -c \"$0\"' \"$*\"\n");
+  write(dir / "agent.sh",
+        "#!/bin/sh\nshift\nexec unshare -m sh -c 'mount -t tmpfs none /tmp && exec sh -c \"$0\"' \"$*\"\n");
   std::string text = "agent = \"./agent.sh\"\n" + k_good;
   for (const char* f : {"cyclonedds-flight.xml\"", "/etc/pilcfd/cyclonedds-bridge.xml\""}) {
     text = replaced(text, f, "/dev/null\"");
@@ -269,11 +289,13 @@ TEST(Hosts, TheLauncherRefusesAHostThatCannotSeeTheRunFolder) {
   const fs::path file = hosts_file(dir, text, "node1\n");
   const fs::path out = dir / "run";  // under /tmp (the test's TempDir)
   ASSERT_EQ(out.string().rfind("/tmp/", 0), 0u) << "the test needs its folders under /tmp";
-  auto p = pilcfd::test::with_messages(PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
-                                                         "--hosts", file.string(), "--out", out.string(), "--no-plots"});
+  auto p = pilcfd::test::with_messages(
+      PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
+                        "--hosts", file.string(), "--out", out.string(), "--no-plots"});
   EXPECT_EQ(p.wait_exit(60s), 2) << p.output();
-  EXPECT_NE(p.output().find("sim host 'fdm' (sim.host): the run folder " + out.string() + " is not visible there"),
-            std::string::npos)
+  EXPECT_NE(
+      p.output().find("sim host 'fdm' (sim.host): the run folder " + out.string() + " is not visible there"),
+      std::string::npos)
       << p.output();
   EXPECT_NE(p.output().find("cluster node 'node1'"), std::string::npos) << p.output();
   EXPECT_FALSE(fs::exists(out));  // made for the check, removed with the refusal
