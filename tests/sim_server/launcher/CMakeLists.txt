@@ -76,9 +76,10 @@ if(TARGET pilcfd)
 endif()
 if(TARGET pilcfd)
   # `pilcfd run --hosts` (hosts.cpp): the hosts file's refusals, the command
-  # lines through an ssh-like local agent, and the launcher's refusals before
+  # lines through an ssh-like local agent, the launcher's refusals before
   # anything starts (a bad file; a host without the run folder: a mount
-  # namespace, skipped where not permitted).
+  # namespace, skipped where not permitted), and a coupled smoke run stopped
+  # by a SIGINT through an agent that passes no signal (about 10 s).
   pilcfd_add_gtest(NAME test_launcher_hosts SOURCES hosts_test.cpp ${PROJECT_SOURCE_DIR}/sim_server/launcher/hosts.cpp
     LIBS pilcfd::common LABELS functional TIMEOUT 120)
   target_include_directories(test_launcher_hosts PRIVATE ${PROJECT_SOURCE_DIR}/sim_server/launcher)

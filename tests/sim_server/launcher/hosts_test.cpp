@@ -3,10 +3,13 @@
 // allowed), the command lines it builds (run through a local agent that
 // behaves as ssh does: the words survive the remote shell), and the
 // launcher's refusals before anything starts: a bad hosts file, and a host
-// that cannot see the run folder (exit 2, no run folder left behind).
+// that cannot see the run folder (exit 2, no run folder left behind); and
+// the launcher's stopping through an agent that passes no signal (ssh's
+// case, played by setsid): the first SIGINT still ends the flight cleanly.
 #include "hosts.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <sys/wait.h>
@@ -299,4 +302,79 @@ TEST(Hosts, TheLauncherRefusesAHostThatCannotSeeTheRunFolder) {
       << p.output();
   EXPECT_NE(p.output().find("cluster node 'node1'"), std::string::npos) << p.output();
   EXPECT_FALSE(fs::exists(out));  // made for the check, removed with the refusal
+}
+
+TEST(Hosts, ThroughAnAgentThatPassesNoSignalAFirstSigintStillEndsTheFlightWithItsOutputs) {
+  // The coupled smoke run on this machine through an ssh-like agent: each
+  // command in a session of its own (setsid), so no signal of the launcher
+  // reaches it; only the agent's stdin does (agent_stop "stdin"). mpirun
+  // runs the ranks here (the nodes are localhost).
+  pilcfd::test::use_private_domain();
+  const fs::path dir = fresh_dir("ssh_like");
+  write(dir / "agent.sh", "#!/bin/sh\nshift\nexec setsid --wait sh -c \"$*\"\n");
+  const std::string loopback = std::string(PILCFD_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml";
+  const fs::path file =
+      hosts_file(dir,
+                 "agent = \"./agent.sh\"\nagent_stop = \"stdin\"\n"
+                 "[sim]\nhost = \"localhost\"\naddress = \"127.0.0.1\"\ndds_config = \"" +
+                     loopback +
+                     "\"\n"
+                     "[bridge]\nhost = \"localhost\"\naddress = \"127.0.0.1\"\ndds_config = \"" +
+                     loopback +
+                     "\"\n"
+                     "[cluster]\nhostfile = \"cluster.hostfile\"\nnetwork = \"127.0.0.0/8\"\n",
+                 "localhost slots=2\n");
+  const fs::path out = dir / "run";
+  auto p = pilcfd::test::with_messages(
+      PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
+                        "--hosts", file.string(), "--out", out.string(), "--no-plots"});
+  // Once it flies (its live time history has grown), one SIGINT: the
+  // launcher closes the sim's agent's stdin, the sim gets SIGTERM, ends its
+  // flight at the step, writes its outputs and stops the CFD.
+  const auto until = std::chrono::steady_clock::now() + 120s;
+  bool flying = false;
+  while (!flying && std::chrono::steady_clock::now() < until && !p.exited()) {
+    std::error_code ec;
+    const auto size = fs::file_size(out / "sim/timeseries.csv.partial", ec);
+    flying = !ec && size > 20000;
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(flying) << p.output();
+  p.send_signal(SIGINT);
+  EXPECT_EQ(p.wait_exit(90s), 130) << p.output();
+  std::ifstream sim_log(out / "sim.log");
+  const std::string sim_text((std::istreambuf_iterator<char>(sim_log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(sim_text.find("interrupted by SIGTERM"), std::string::npos) << sim_text;
+  std::ifstream csv(out / "timeseries.csv");
+  int rows = 0;
+  for (std::string l; std::getline(csv, l);)
+    ++rows;
+  EXPECT_GT(rows, 10);   // the flight so far, moved up from sim/
+  EXPECT_LT(rows, 301);  // not the whole flight
+  std::ifstream summary(out / "summary.json");
+  const std::string s((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  EXPECT_NE(s.find("\"failure\": \"stopped by SIGINT"), std::string::npos) << s;
+  // Nothing of the run is left (the agents ended with their commands; a
+  // stop wrapper's stdin watcher ends with the launcher's pipe: 5 s).
+  const auto left = [&] {
+    std::vector<std::string> found;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator("/proc", ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos || std::stoi(name) == getpid())
+        continue;
+      try {
+        std::ifstream f(e.path() / "cmdline");
+        std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        if (cmd.find(out.string()) != std::string::npos)
+          found.push_back(name);
+      } catch (const std::exception&) {
+      }
+    }
+    return found;
+  };
+  const auto until_gone = std::chrono::steady_clock::now() + 5s;
+  while (!left().empty() && std::chrono::steady_clock::now() < until_gone)
+    std::this_thread::sleep_for(100ms);
+  EXPECT_TRUE(left().empty());
 }
