@@ -145,6 +145,7 @@ struct LabRun {
   std::string output;
   std::map<std::string, std::set<std::string>> hosts_of;  // program -> the lab hosts it ran in
   std::set<std::string> outside;                          // programs seen outside every lab host
+  std::set<std::string> root_links;  // this namespace's interfaces of the lab's kind, seen while it flew
 };
 
 class NamespaceLab : public ::testing::Test {
@@ -197,6 +198,14 @@ LabRun fly_in_lab(const std::string& name, const std::string& out) {
     for (const std::string& h : k_hosts) {
       if (const ino_t ns = net_namespace("/run/netns/" + name + "-" + h))
         host_of_ns[ns] = h;
+    }
+    // Nothing of the lab is attached to this (the root) namespace: no link
+    // by which a lab packet could reach it.
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator("/sys/class/net", ec)) {
+      const std::string link = e.path().filename().string();
+      if (link == "lab0" || link.rfind("v-", 0) == 0 || link == "br0")
+        r.root_links.insert(link);
     }
     for (pid_t pid : processes_with(out)) {
       const std::string c = comm(pid);
@@ -252,6 +261,7 @@ TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabBitForBitAsOnLoopback) {
   EXPECT_TRUE(lab_namespaces(lab("a")).empty()) << "the lab was not removed";
   // Each program ran in its host's namespace, none outside the lab.
   EXPECT_TRUE(lab_run.outside.empty()) << "a program of the run ran outside the lab";
+  EXPECT_TRUE(lab_run.root_links.empty()) << "a lab link in this namespace: " << *lab_run.root_links.begin();
   using Hosts = std::set<std::string>;
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-sim"), Hosts{"sim"});
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-monitor"), Hosts{"sim"});  // beside the sim (hosts.netns.toml)
