@@ -3,7 +3,7 @@
 # library that holds them.
 set(PILCFD_IDL_FILES
   header.idl pilot_input.idl aircraft_state.idl rotor_sources.idl
-  flow_samples.idl telemetry.idl sim_command.idl)
+  flow_samples.idl telemetry.idl sim_command.idl clock_probe.idl)
 list(TRANSFORM PILCFD_IDL_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 idlc_generate(TARGET pilcfd_idl_gen FILES ${PILCFD_IDL_FILES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}

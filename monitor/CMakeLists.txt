@@ -12,7 +12,7 @@ endif()
 
 add_library(pilcfd_monitor STATIC
   src/distribution.cpp src/sequence_streams.cpp src/matchers.cpp src/progress.cpp
-  src/series.cpp src/metrics.cpp src/report.cpp src/slice_image.cpp)
+  src/series.cpp src/metrics.cpp src/report.cpp src/slice_image.cpp src/clock_offsets.cpp)
 add_library(pilcfd::monitor ALIAS pilcfd_monitor)
 target_include_directories(pilcfd_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pilcfd_monitor PUBLIC pilcfd::timing nlohmann_json::nlohmann_json

@@ -18,11 +18,11 @@ configure_file(src/embedded_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_c
 
 add_library(pilcfd_net STATIC
   src/error.cpp src/qos.cpp src/domain_config.cpp src/participant.cpp
-  src/validate.cpp src/header.cpp src/waitset.cpp src/telemetry.cpp
+  src/validate.cpp src/header.cpp src/waitset.cpp src/telemetry.cpp src/clock_probe.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp)
 add_library(pilcfd::net ALIAS pilcfd_net)
 target_include_directories(pilcfd_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pilcfd_net PUBLIC pilcfd::idl pilcfd::timing CycloneDDS::ddsc
+target_link_libraries(pilcfd_net PUBLIC pilcfd::idl pilcfd::timing CycloneDDS::ddsc Threads::Threads
   PRIVATE pilcfd_warnings)
 
 add_library(pilcfd_udp STATIC src/udp.cpp src/asio_timer.cpp)

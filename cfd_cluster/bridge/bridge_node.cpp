@@ -12,6 +12,7 @@
 #include "pilcfd/common/files.hpp"
 #include "pilcfd/common/percentile.hpp"
 #include "pilcfd/common/process.hpp"
+#include "pilcfd/net/clock_probe.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "pilcfd/net/telemetry.hpp"
 
@@ -350,6 +351,7 @@ class Bridge {
   net::Publication<msg::FlowSamples> m_samples;
   net::Subscription<msg::SimCommand> m_commands;
   net::TelemetryPublisher m_telemetry;
+  net::ClockResponder m_clock_responder{m_participant, m_clock};  // the monitor's clock probes
   net::WaitSet m_waitset;
   BridgeLink m_link;
 

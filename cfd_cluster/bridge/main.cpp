@@ -11,6 +11,7 @@
 #include "mpmd/mpmd.hpp"
 #include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
+#include "pilcfd/net/clock.hpp"
 
 int main(int argc, char** argv) {
   pilcfd::cfd::hold_freed_memory();
@@ -30,6 +31,11 @@ int main(int argc, char** argv) {
   }
   int rc = 0;
   try {
+    try {
+      pilcfd::net::injected_clock_offset();
+    } catch (const std::invalid_argument& e) {
+      throw pilcfd::config::ConfigError(e.what());  // refused (exit 2) before any work
+    }
     if (!world.coupled()) throw std::runtime_error("run in one MPMD job beside pilcfd-cfd-solver (mpirun -np 1 pilcfd-cfd-bridge ... : -np N pilcfd-cfd-solver ...)");
     const pilcfd::cfd::CaseConfig cfg = pilcfd::cfd::load_case(case_file);
     if (!cfg.coupling.enabled)

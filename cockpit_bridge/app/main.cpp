@@ -11,6 +11,7 @@
 #include "node.hpp"
 #include "pilcfd/common/cli.hpp"
 #include "pilcfd/common/config.hpp"
+#include "pilcfd/net/clock.hpp"
 
 int main(int argc, char** argv) {
   using namespace pilcfd::cockpit_app;
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
 
   if (int rc = 0; !cli::parse(app, argc, argv, rc)) return rc;
   try {
+    pilcfd::net::injected_clock_offset();  // a bad PILCFD_CLOCK_OFFSET_NS is refused before any work
     if (calibrate->parsed()) return run_calibrate(cal);
     return run_node(node);
   } catch (const pilcfd::config::ConfigError& e) {

@@ -26,6 +26,7 @@
 #include "phase_lock.hpp"
 #include "pilcfd/common/config.hpp"
 #include "pilcfd/net/asio_timer.hpp"
+#include "pilcfd/net/clock_probe.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "pilcfd/net/telemetry.hpp"
 #include "virtual_mapping.hpp"
@@ -129,6 +130,7 @@ class CockpitNode {
   net::Subscription<msg::AircraftState> m_state_reader{m_participant};
   net::WaitSet m_waitset{m_participant};
   net::TelemetryPublisher m_telemetry{m_participant, m_clock};
+  net::ClockResponder m_clock_responder{m_participant, m_clock};  // the monitor's clock probes
   asio::signal_set m_signals{m_io, SIGINT, SIGTERM};
   asio::steady_timer m_duration_timer{m_io};
   std::unique_ptr<net::AsioPeriodicTimer> m_telemetry_timer;

@@ -16,6 +16,7 @@
 #include "dashboard.hpp"
 #include "dds_feed.hpp"
 #include "http_server.hpp"
+#include "pilcfd/net/clock_probe.hpp"
 #include "pilcfd/common/files.hpp"
 #include "pilcfd/common/process.hpp"
 #include "pilcfd/monitor/report.hpp"
@@ -78,6 +79,15 @@ void warn_beyond_loopback(const std::string& http, const std::string& host) {
             << std::endl;
 }
 
+void take_clock_exchanges(net::ClockProber& prober, monitor::Metrics& metrics, std::mutex& lock) {
+  auto exchanges = prober.take_exchanges();
+  if (exchanges.empty()) return;
+  std::lock_guard guard(lock);
+  for (const auto& e : exchanges) {
+    metrics.on_clock_reply({e.replier_id, e.host, e.process, e.t1_ns, e.t2_ns, e.t3_ns, e.t4_ns});
+  }
+}
+
 net::Nanoseconds seconds(double s) {
   return std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(s));
 }
@@ -85,7 +95,8 @@ net::Nanoseconds seconds(double s) {
 }  // namespace
 
 int run_monitor(const RunOptions& o) {
-  // Everything is checked before the participant starts.
+  // Everything is checked before the participant starts (PILCFD_CLOCK_OFFSET_NS first).
+  net::injected_clock_offset();
   std::optional<std::pair<std::string, std::uint16_t>> listen;
   if (!o.http.empty()) {
     listen = parse_listen_address(o.http);
@@ -129,6 +140,8 @@ int run_monitor(const RunOptions& o) {
   }
   net::Participant participant("pilcfd-monitor");
   DdsFeed feed(participant);
+  // The clock probes, on their own thread: every process's offset (step 1).
+  net::ClockProber prober(participant, clock);
   std::cerr << "pilcfd-monitor: DDS " << participant.config_origin() << " domain " << participant.domain_id();
   if (server) std::cerr << "; dashboard http://" << server->host() << ":" << server->port() << "/";
   std::cerr << std::endl;
@@ -146,6 +159,7 @@ int run_monitor(const RunOptions& o) {
   for (;;) {
     // 1 feed
     feed.poll(metrics, lock, clock, k_feed_timeout);
+    take_clock_exchanges(prober, metrics, lock);
     auto now = clock.now();
     // 2 stop
     if (const int sig = process::stop_signal(); sig != 0) {

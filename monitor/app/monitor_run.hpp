@@ -7,7 +7,9 @@
 // One pass of the loop, always in this order:
 //   1 feed     sleep on the DDS WaitSet until a sample arrives or 50 ms pass,
 //              then take every available sample into the metrics (DdsFeed),
-//              each stamped with its receive time on this clock
+//              each stamped with its receive time on this clock; then the
+//              clock-probe exchanges completed meanwhile (net::ClockProber,
+//              4 probes a second from its own thread) into the offsets
 //   2 stop     a stop signal (SIGINT / SIGTERM), --duration-s reached, or
 //              with --exit-on-end 0.5 s after the run's end (the processes'
 //              final Telemetry and FlowSamples follow the last state)

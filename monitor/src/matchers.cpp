@@ -6,11 +6,10 @@
 namespace pilcfd::monitor {
 
 void PilotLatencyMatcher::emit(const Pending& p, std::int64_t state_wall_ns, std::vector<PilotLatencyMatch>& out) {
-  if (state_wall_ns < p.sample_wall_ns) {
-    ++m_clock_inconsistent;
-    return;
-  }
-  out.push_back({p.sequence, p.sample_wall_ns, state_wall_ns, static_cast<double>(state_wall_ns - p.sample_wall_ns) * 1e-6});
+  const bool consistent = state_wall_ns >= p.sample_wall_ns;
+  m_clock_inconsistent += consistent ? 0 : 1;
+  out.push_back({p.sequence, p.sample_wall_ns, state_wall_ns,
+                 static_cast<double>(state_wall_ns - p.sample_wall_ns) * 1e-6, consistent});
 }
 
 void PilotLatencyMatcher::on_pilot(std::uint64_t sequence, std::int64_t sample_wall_ns,
@@ -70,12 +69,10 @@ void PilotLatencyMatcher::restart() {
 }
 
 void ExchangeMatcher::emit(std::uint64_t sequence, const Times& s, const Times& f, std::vector<ExchangeMatch>& out) {
-  if (f.source_wall_ns < s.source_wall_ns) {
-    ++m_clock_inconsistent;
-    return;
-  }
+  const bool consistent = f.source_wall_ns >= s.source_wall_ns;
+  m_clock_inconsistent += consistent ? 0 : 1;
   out.push_back({sequence, static_cast<double>(f.source_wall_ns - s.source_wall_ns) * 1e-6,
-                 static_cast<double>(f.receive_ns - s.receive_ns) * 1e-6});
+                 static_cast<double>(f.receive_ns - s.receive_ns) * 1e-6, consistent});
 }
 
 void ExchangeMatcher::expire(std::int64_t now_receive_ns) {

@@ -30,6 +30,8 @@ Percentiles percentiles(RecentDistribution& d, std::int64_t now_ns) {
   return p;
 }
 
+std::int64_t offset_ns(const OffsetEstimate& e) { return std::llround(e.offset_ms * 1e6); }
+
 bool is_coupled(InflowSource s) { return s == InflowSource::Cfd || s == InflowSource::Blending; }
 
 }  // namespace
@@ -42,6 +44,7 @@ Metrics::Metrics(MonitorConfig config, std::int64_t start_wall_ns)
       m_pilot_latency_recent(m_config.recent_window_ns),
       m_exchange_matcher(m_config.exchange_timeout_ns),
       m_exchange_recent(m_config.recent_window_ns),
+      m_pilot_matcher_corrected(m_config.pilot_match_window_ns),
       m_fdm_period_recent(m_config.recent_window_ns),
       m_state_series(m_config.series_capacity),
       m_timing_series(m_config.series_capacity),
@@ -58,11 +61,11 @@ Arrival Metrics::observe(TopicId topic, const HeaderRecord& h, std::int64_t rece
   return a;
 }
 
-template <class Matcher>
-bool Metrics::admit(TopicId topic, const HeaderRecord& h, std::int64_t receive_ns, Matcher& matcher) {
+template <class... Matcher>
+bool Metrics::admit(TopicId topic, const HeaderRecord& h, std::int64_t receive_ns, Matcher&... matchers) {
   Arrival a = observe(topic, h, receive_ns);
   if (a == Arrival::Restart) {
-    matcher.restart();  // its pending pairs belong to the source's previous run
+    (matchers.restart(), ...);  // their pending pairs belong to the source's previous run
   }
   return a != Arrival::Duplicate;
 }
@@ -77,7 +80,7 @@ std::string Metrics::source_name(std::uint32_t source_id) const {
 }
 
 void Metrics::on_pilot(const PilotRecord& r, std::int64_t receive_ns) {
-  if (!admit(TopicId::PilotInput, r.header, receive_ns, m_pilot_matcher)) {
+  if (!admit(TopicId::PilotInput, r.header, receive_ns, m_pilot_matcher, m_pilot_matcher_corrected)) {
     return;
   }
   m_latest_pilot = r;
@@ -85,13 +88,68 @@ void Metrics::on_pilot(const PilotRecord& r, std::int64_t receive_ns) {
     ++m_pilot_lost_flagged;  // the sim does not fly it: no latency to measure
     return;
   }
+  m_pilot_source = r.header.source_id;
   m_pilot_matches.clear();
   m_pilot_matcher.on_pilot(r.header.sequence, r.inceptor_sample_wall_ns, m_pilot_matches);
   record_pilot_matches(receive_ns);
+  if (const auto theta = m_clock_offsets.of(r.header.source_id)) {
+    remember_uncertainty(m_corrected_input_u, static_cast<std::int64_t>(r.header.sequence), theta->uncertainty_ms);
+    m_pilot_matches.clear();
+    m_pilot_matcher_corrected.on_pilot(r.header.sequence, r.inceptor_sample_wall_ns - offset_ns(*theta),
+                                       m_pilot_matches);
+    record_corrected_pilot_matches();
+  } else {
+    ++m_pilot_corrected.uncorrected;
+  }
+}
+
+void Metrics::record_corrected(Corrected& c, double raw_ms, std::uint32_t source_a, std::uint32_t source_b) {
+  const auto a = m_clock_offsets.of(source_a), b = m_clock_offsets.of(source_b);
+  if (!a || !b) {
+    ++c.uncorrected;
+    return;
+  }
+  const double value = raw_ms - (b->offset_ms - a->offset_ms);
+  if (!c.values.record(value)) {
+    ++c.negative;
+    return;
+  }
+  c.uncertainty.record(a->uncertainty_ms + b->uncertainty_ms);
+}
+
+CorrectedFigure Metrics::corrected_figure(const Corrected& c) {
+  CorrectedFigure f;
+  f.values = percentiles(c.values);
+  f.uncertainty = c.uncertainty.max();
+  f.uncertainty_p50 = c.uncertainty.percentile(0.50);
+  f.uncorrected = c.uncorrected;
+  f.negative = c.negative;
+  return f;
+}
+
+void Metrics::record_corrected_pilot_matches() {
+  // Both times were moved onto the monitor's clock when they came; each
+  // value is within the sum of the two uncertainties of those moves.
+  for (const auto& m : m_pilot_matches) {
+    const auto a = m_corrected_input_u.find(m.pilot_sequence);
+    const auto b = m_corrected_state_u.find(m.state_wall_ns);
+    if (!m.consistent || !m_pilot_corrected.values.record(m.latency_ms)) {
+      ++m_pilot_corrected.negative;
+      continue;
+    }
+    m_pilot_corrected.uncertainty.record((a != m_corrected_input_u.end() ? a->second : 0.0) +
+                                         (b != m_corrected_state_u.end() ? b->second : 0.0));
+  }
+}
+
+void Metrics::remember_uncertainty(std::map<std::int64_t, double>& by_key, std::int64_t key, double u) {
+  by_key[key] = u;
+  if (by_key.size() > PilotLatencyMatcher::k_max_pending) by_key.erase(by_key.begin());
 }
 
 void Metrics::record_pilot_matches(std::int64_t receive_ns) {
   for (const auto& m : m_pilot_matches) {
+    if (!m.consistent) continue;
     m_pilot_latency.record(m.latency_ms);
     m_pilot_latency_recent.record(receive_ns, m.latency_ms);
     m_latency_series.add_row(rel_s(receive_ns));
@@ -101,8 +159,10 @@ void Metrics::record_pilot_matches(std::int64_t receive_ns) {
 
 void Metrics::record_exchange_matches(std::int64_t receive_ns) {
   for (const auto& m : m_exchange_matches) {
+    m_exchange_receive.record(m.receive_ms);  // on the monitor's clock alone: valid whatever the sources' clocks
+    record_corrected(m_exchange_corrected, m.source_ms, m_sources_source, m_flow_source);
+    if (!m.consistent) continue;
     m_exchange_source.record(m.source_ms);
-    m_exchange_receive.record(m.receive_ms);
     m_exchange_recent.record(receive_ns, m.source_ms);
     m_round_trip_series.add_row(rel_s(receive_ns));
     m_round_trip_series.set("round_trip_ms", m.source_ms);
@@ -129,6 +189,7 @@ void Metrics::on_state(const StateRecord& r, std::int64_t receive_ns) {
   StateStream& s = m_state_streams[r.header.source_id];
   if (a == Arrival::Restart) {
     m_pilot_matcher.restart();
+    m_pilot_matcher_corrected.restart();
     s.has_last = false;
   }
   sim_stream(m_state_sim, r.header.source_id).record(receive_ns, r.header.sim_ns);
@@ -146,8 +207,16 @@ void Metrics::on_state(const StateRecord& r, std::int64_t receive_ns) {
   s.last_wall_ns = r.header.source_wall_ns;
 
   m_pilot_matches.clear();
+  m_state_source = r.header.source_id;
   m_pilot_matcher.on_state(r.header.sequence, r.pilot_input_sequence, r.header.source_wall_ns, m_pilot_matches);
   record_pilot_matches(receive_ns);
+  if (const auto theta = m_clock_offsets.of(r.header.source_id)) {
+    remember_uncertainty(m_corrected_state_u, r.header.source_wall_ns - offset_ns(*theta), theta->uncertainty_ms);
+    m_pilot_matches.clear();
+    m_pilot_matcher_corrected.on_state(r.header.sequence, r.pilot_input_sequence,
+                                       r.header.source_wall_ns - offset_ns(*theta), m_pilot_matches);
+    record_corrected_pilot_matches();
+  }
 
   if (is_coupled(r.inflow)) {
     m_staleness.record(r.cfd_staleness_s * 1e3);
@@ -183,6 +252,7 @@ void Metrics::on_sources(const SourcesRecord& r, std::int64_t receive_ns) {
   }
   sim_stream(m_sources_sim, r.header.source_id).record(receive_ns, r.header.sim_ns);
   m_exchange_matches.clear();
+  m_sources_source = r.header.source_id;
   m_exchange_matcher.on_sources(r.header.sequence, r.header.source_wall_ns, receive_ns, m_exchange_matches);
   record_exchange_matches(receive_ns);
 }
@@ -198,6 +268,7 @@ void Metrics::on_flow(const FlowRecord& r, std::int64_t receive_ns) {
   sim_stream(m_flow_sim, r.header.source_id).record(receive_ns, r.cfd_sim_ns);
   m_latest_flow = r;
   m_exchange_matches.clear();
+  m_flow_source = r.header.source_id;
   m_exchange_matcher.on_flow(r.answers_sequence, r.header.source_wall_ns, receive_ns, m_exchange_matches);
   record_exchange_matches(receive_ns);
 }
@@ -258,6 +329,9 @@ Snapshot Metrics::snapshot(std::int64_t now_ns) {
   s.flow_unmatched = m_exchange_matcher.unmatched_flows();
   s.exchange_clock_inconsistent = m_exchange_matcher.clock_inconsistent();
   s.exchange_pending = m_exchange_matcher.pending();
+  s.pilot_latency_corrected = corrected_figure(m_pilot_corrected);
+  s.exchange_corrected = corrected_figure(m_exchange_corrected);
+  s.clock_offsets = m_clock_offsets.hosts();
   s.flow_status = m_flow_status;
   s.solver_step = percentiles(m_solver_step);
 

@@ -119,6 +119,30 @@ json summary_json(const Snapshot& s) {
   j["exchange_round_trip_ms"]["unmatched_flow_samples"] = s.flow_unmatched;
   j["exchange_round_trip_ms"]["pending_at_end"] = s.exchange_pending;
   j["exchange_round_trip_receive_ms"] = percentile_json(s.exchange_receive);
+  // Clocks across hosts: each host's offset from the monitor's clock, and the
+  // two figures above corrected by the offsets (docs/monitor.md "Clocks").
+  json offsets = json::object();
+  for (const auto& h : s.clock_offsets) {
+    json processes = json::object();
+    for (const auto& p : h.processes) {
+      processes[p.process] = {{"offset", p.estimate.offset_ms}, {"uncertainty", p.estimate.uncertainty_ms},
+                              {"delay", p.estimate.delay_ms}, {"spread", p.estimate.spread_ms},
+                              {"exchanges", p.exchanges}, {"refused", p.refused}};
+    }
+    offsets[h.host] = {{"offset", h.estimate.offset_ms}, {"uncertainty", h.estimate.uncertainty_ms},
+                       {"delay", h.estimate.delay_ms}, {"consistent", h.consistent}, {"processes", processes}};
+  }
+  j["clock_offset_ms"] = offsets;
+  auto corrected_json = [](const CorrectedFigure& f) {
+    json c = percentile_json(f.values);
+    c["uncertainty"] = opt(f.uncertainty);
+    c["uncertainty_p50"] = opt(f.uncertainty_p50);
+    c["uncorrected"] = f.uncorrected;
+    c["negative"] = f.negative;
+    return c;
+  };
+  j["pilot_latency_corrected_ms"] = corrected_json(s.pilot_latency_corrected);
+  j["exchange_round_trip_corrected_ms"] = corrected_json(s.exchange_corrected);
   j["fdm_deadline_misses"] = s.fdm_deadline_misses ? json(*s.fdm_deadline_misses) : json(nullptr);
   j["real_time_factor"] = opt(s.rtf_fdm_run);
   j["sequence_gaps"] = s.sequence_gaps;

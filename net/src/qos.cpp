@@ -8,12 +8,13 @@
 namespace pilcfd::net {
 
 namespace {
-constexpr std::array<std::pair<QosProfile, std::string_view>, 5> k_names{{
+constexpr std::array<std::pair<QosProfile, std::string_view>, 6> k_names{{
     {QosProfile::StateStream, "state_stream"},
     {QosProfile::StateHistory, "state_history"},
     {QosProfile::LargeExchange, "large_exchange"},
     {QosProfile::Command, "command"},
     {QosProfile::Telemetry, "telemetry"},
+    {QosProfile::ClockProbe, "clock_probe"},
 }};
 }  // namespace
 
@@ -64,6 +65,10 @@ QosSpec qos_spec(QosProfile profile) {
       s.reliable = true;
       s.depth = 4;
       s.max_blocking = 100ms;
+      break;
+    case QosProfile::ClockProbe:
+      s.reliable = false;
+      s.depth = 8;
       break;
   }
   return s;

@@ -170,4 +170,19 @@ Reason validate(const msg::SimCommand& s) {
                in_range(static_cast<double>(s.kind), 0, pilcfd_msg_CMD_STOP, "kind"));
 }
 
+// A probe's times are only compared with the requester's own clock: nothing
+// to range-check beyond a counter that starts at 1.
+Reason validate(const msg::ClockProbe& s) {
+  if (s.probe_sequence == 0) return std::string("probe_sequence is 0 (counters start at 1)");
+  return std::nullopt;
+}
+
+Reason validate(const msg::ClockReply& s) {
+  if (auto r = first(terminated(s.host, "host"), terminated(s.process, "process"))) return r;
+  if (s.probe_sequence == 0) return std::string("probe_sequence is 0 (counters start at 1)");
+  // The replier took the probe before it wrote the reply, on one clock.
+  if (s.t3_ns < s.t2_ns) return std::string("t3_ns is before t2_ns (the reply written before the probe was taken)");
+  return std::nullopt;
+}
+
 }  // namespace pilcfd::net

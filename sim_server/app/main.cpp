@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "pilcfd/common/cli.hpp"
+#include "pilcfd/net/clock.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"pilcfd-sim: UH-60A flight-dynamics host (trim, linearisation, benchmark, scenario runs)"};
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   if (!pilcfd::cli::parse(app, argc, argv, rc)) return rc;  // a refused command line: 2; --help: 0
   try {
+    pilcfd::net::injected_clock_offset();  // a bad PILCFD_CLOCK_OFFSET_NS is refused before any work
     for (auto& [sub, action] : commands) {
       if (sub->parsed()) {
         return action();

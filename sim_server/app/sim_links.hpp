@@ -15,6 +15,7 @@
 
 #include "coupling/rotor_coupling.hpp"
 #include "step_record.hpp"
+#include "pilcfd/net/clock_probe.hpp"
 #include "pilcfd/net/entities.hpp"
 #include "pilcfd/net/telemetry.hpp"
 
@@ -66,6 +67,7 @@ class SimLinks {
   net::Subscription<msg::SimCommand> m_command_reader;
   net::Writer<msg::SimCommand> m_command_writer;
   net::TelemetryPublisher m_telemetry;
+  net::ClockResponder m_clock_responder{m_participant, m_wall};  // the monitor's clock probes
   PilotLink m_pilot;
 };
 

@@ -229,10 +229,13 @@ TEST(MonitorPilotLatency, AnInputNeverReflectedIsUnmatchedNotALongLatency) {
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(m.unmatched(), 1u);  // dropped 2 s after its sample
   EXPECT_EQ(m.pending(), 0u);
-  // A clock that is not shared shows up as inconsistent, never as a latency.
+  // A clock that is not shared shows up as inconsistent: handed on flagged
+  // (for the offset-corrected figure), never as a latency.
   m.on_pilot(2, k_t0 + 10'000 * k_ms, out);
   m.on_state(400, 2, k_t0 + 4000 * k_ms, out);
-  EXPECT_TRUE(out.empty());
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FALSE(out[0].consistent);
+  EXPECT_NEAR(out[0].latency_ms, -6000.0, 1e-9);
   EXPECT_EQ(m.clock_inconsistent(), 1u);
 }
 

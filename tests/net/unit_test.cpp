@@ -46,6 +46,12 @@ TEST(Qos, ProfilesMapToTheSpecifiedPolicies) {
   auto tel = net::qos_spec(net::QosProfile::Telemetry);
   EXPECT_TRUE(tel.reliable);
   EXPECT_FALSE(tel.transient_local);
+
+  // A lost probe is one measurement fewer; a resent one would be too late to use.
+  auto probe = net::qos_spec(net::QosProfile::ClockProbe);
+  EXPECT_FALSE(probe.reliable);
+  EXPECT_FALSE(probe.transient_local);
+  EXPECT_GE(probe.depth, 4);
 }
 
 TEST(Qos, BuiltQosCarriesTheSpec) {
@@ -73,7 +79,7 @@ TEST(Qos, BuiltQosCarriesTheSpec) {
 TEST(Qos, ProfileNamesRoundTrip) {
   for (auto p : {net::QosProfile::StateStream, net::QosProfile::StateHistory, net::QosProfile::LargeExchange,
                  net::QosProfile::Command,
-                 net::QosProfile::Telemetry}) {
+                 net::QosProfile::Telemetry, net::QosProfile::ClockProbe}) {
     EXPECT_EQ(net::profile_from_name(net::profile_name(p)), p);
   }
   EXPECT_FALSE(net::profile_from_name("fastest").has_value());
@@ -86,6 +92,8 @@ TEST(Qos, EveryTopicHasItsProfile) {
   EXPECT_EQ(net::TopicTraits<msg::FlowSamples>::profile, net::QosProfile::LargeExchange);
   EXPECT_EQ(net::TopicTraits<msg::Telemetry>::profile, net::QosProfile::Telemetry);
   EXPECT_EQ(net::TopicTraits<msg::SimCommand>::profile, net::QosProfile::Command);
+  EXPECT_EQ(net::TopicTraits<msg::ClockProbe>::profile, net::QosProfile::ClockProbe);
+  EXPECT_EQ(net::TopicTraits<msg::ClockReply>::profile, net::QosProfile::ClockProbe);
 }
 
 TEST(Error, NegativeReturnCodeBecomesExceptionNamingCallAndReason) {
@@ -123,6 +131,44 @@ TEST(Clock, SteadyClockIsMonotonicAndSleeps) {
   auto t1 = c.now();
   EXPECT_GE(t1 - t0, 2ms);
   EXPECT_TRUE(c.is_wall_clock());
+}
+
+TEST(Clock, InjectedOffsetIsAnIntegerInRangeOrRefusedNamingTheVariable) {
+  EXPECT_EQ(net::parse_clock_offset("0"), net::Nanoseconds{0});
+  EXPECT_EQ(net::parse_clock_offset("-1500000000"), net::Nanoseconds{-1'500'000'000});
+  EXPECT_EQ(net::parse_clock_offset("+86400000000000"), net::Nanoseconds{net::k_max_clock_offset_ns});
+  for (const char* bad : {"", "1.5", "12ms", "abc", "1e9", "86400000000001", "-86400000000001",
+                          "99999999999999999999", " 5", "nan"}) {
+    try {
+      net::parse_clock_offset(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("PILCFD_CLOCK_OFFSET_NS"), std::string::npos) << what;
+      EXPECT_NE(what.find("[-86400000000000, 86400000000000]"), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(Clock, SteadyClockWithAnOffsetReadsShiftedAndSleepsTheSameInstant) {
+  net::SteadyClock plain(net::Nanoseconds{0});
+  net::SteadyClock ahead(std::chrono::seconds(3600));
+  const auto a = plain.now();
+  const auto b = ahead.now();
+  const auto c = plain.now();
+  EXPECT_GE(b - std::chrono::seconds(3600), a);
+  EXPECT_LE(b - std::chrono::seconds(3600), c);
+  // Sleeping until 20 ms from now on the shifted clock takes 20 ms.
+  const auto t0 = plain.now();
+  ahead.sleep_until(ahead.now() + std::chrono::milliseconds(20));
+  const auto slept = plain.now() - t0;
+  EXPECT_GE(slept, std::chrono::milliseconds(20));
+  EXPECT_LT(slept, std::chrono::milliseconds(500));
+  // A time before the epoch of CLOCK_MONOTONIC is long past: no wait, no hang.
+  net::SteadyClock behind(-std::chrono::hours(24 * 365));
+  const auto t1 = plain.now();
+  behind.sleep_until(net::Nanoseconds{-1});
+  EXPECT_LT(plain.now() - t1, std::chrono::milliseconds(100));
 }
 
 TEST(Clock, DeadlineExpiresOnItsClock) {

@@ -27,7 +27,9 @@
 //     sim was holding, or stopped) is dropped and counted as unmatched.
 //   - A state that arrived before its input is found in a history of the
 //     last k_state_history states.
-//   - L_j < 0 (clocks not shared) is counted as clock_inconsistent, never recorded.
+//   - L_j < 0 (clocks not shared) is counted as clock_inconsistent; the match
+//     is still handed on, flagged, for the figure corrected by the clock
+//     offsets (clock_offsets.hpp), and never recorded as a latency itself.
 //
 // Exchange round trip. RotorSources k (header sequence q) and the FlowSamples
 // with answers_sequence = q:
@@ -39,7 +41,8 @@
 //                 monitor's delay in taking a 270 kB sample).
 // A RotorSources unanswered after `answer_timeout` (on the receive clock) is
 // counted as unanswered; a FlowSamples whose RotorSources never came, as
-// unmatched.
+// unmatched. R_source < 0 is counted as clock_inconsistent and handed on
+// flagged, as for the pilot latency.
 
 #include <cstdint>
 #include <deque>
@@ -52,7 +55,8 @@ struct PilotLatencyMatch {
   std::uint64_t pilot_sequence = 0;
   std::int64_t sample_wall_ns = 0;
   std::int64_t state_wall_ns = 0;
-  double latency_ms = 0;
+  double latency_ms = 0;     // may be negative when !consistent
+  bool consistent = true;    // latency_ms >= 0
 };
 
 class PilotLatencyMatcher {
@@ -95,8 +99,9 @@ class PilotLatencyMatcher {
 
 struct ExchangeMatch {
   std::uint64_t sequence = 0;
-  double source_ms = 0;
+  double source_ms = 0;    // may be negative when !consistent
   double receive_ms = 0;
+  bool consistent = true;  // source_ms >= 0
 };
 
 class ExchangeMatcher {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pilcfd/monitor/clock_offsets.hpp"
 #include "pilcfd/monitor/distribution.hpp"
 #include "pilcfd/monitor/matchers.hpp"
 #include "pilcfd/monitor/progress.hpp"
@@ -40,6 +41,17 @@ struct Percentiles {
   std::optional<double> p50, p99, max, mean;
   std::uint64_t count = 0;
   bool exact = true;
+};
+
+// A figure that mixes two processes' clocks, corrected by their estimated
+// offsets (clock_offsets.hpp): each value w_b - w_a becomes
+// (w_b - theta_b) - (w_a - theta_a), within u_a + u_b.
+struct CorrectedFigure {
+  Percentiles values;                  // the corrected values, ms
+  std::optional<double> uncertainty;   // the largest u_a + u_b of the values, ms
+  std::optional<double> uncertainty_p50;
+  std::uint64_t uncorrected = 0;       // inputs (pilot latency) or matches (round trip) of a process with no estimate yet
+  std::uint64_t negative = 0;          // corrected values below 0 (the estimate wrong), not recorded
 };
 
 struct TopicFigures {
@@ -87,6 +99,9 @@ struct Snapshot {
   Percentiles exchange_source, exchange_receive, exchange_recent;
   std::uint64_t exchange_unanswered = 0, flow_unmatched = 0, exchange_clock_inconsistent = 0;
   std::size_t exchange_pending = 0;
+  // the same two, corrected by the clock offsets
+  CorrectedFigure pilot_latency_corrected, exchange_corrected;
+  std::vector<ClockOffsets::HostOffset> clock_offsets;  // by host
   std::array<std::uint64_t, 3> flow_status{};
   Percentiles solver_step;  // ms, FlowSamples.solver_step_wall_ns
   // flight-model step timing, ms
@@ -124,6 +139,8 @@ class Metrics {
   void on_flow(const FlowRecord& r, std::int64_t receive_ns);
   void on_telemetry(const TelemetryRecord& r, std::int64_t receive_ns);
   void on_command(const CommandRecord& r, std::int64_t receive_ns);
+  // A completed clock-probe exchange (t4 is its receive time).
+  void on_clock_reply(const ClockReplyRecord& r) { m_clock_offsets.on_reply(r); }
   void set_reader_stats(TopicId topic, const ReaderStats& stats);
   void set_self_stats(SelfStats stats) { m_self = std::move(stats); }
 
@@ -165,11 +182,20 @@ class Metrics {
   };
   Arrival observe(TopicId topic, const HeaderRecord& h, std::int64_t receive_ns);
   // observe(), then false for a duplicate; a restarted source resets `matcher`.
-  template <class Matcher>
-  bool admit(TopicId topic, const HeaderRecord& h, std::int64_t receive_ns, Matcher& matcher);
+  template <class... Matcher>
+  bool admit(TopicId topic, const HeaderRecord& h, std::int64_t receive_ns, Matcher&... matchers);
   double rel_s(std::int64_t wall_ns) const { return static_cast<double>(wall_ns - m_start_ns) * 1e-9; }
   void record_pilot_matches(std::int64_t receive_ns);
+  void record_corrected_pilot_matches();
+  static void remember_uncertainty(std::map<std::int64_t, double>& by_key, std::int64_t key, double u);
   void record_exchange_matches(std::int64_t receive_ns);
+  struct Corrected {
+    RunDistribution values, uncertainty;
+    std::uint64_t uncorrected = 0, negative = 0;
+  };
+  // Records raw_ms (w_b - w_a, a's and b's clocks) corrected by their offsets.
+  void record_corrected(Corrected& c, double raw_ms, std::uint32_t source_a, std::uint32_t source_b);
+  static CorrectedFigure corrected_figure(const Corrected& c);
   ProgressWindow& sim_stream(SimStreams& streams, std::uint32_t source_id);
   // The stream with the most samples (nullptr when none).
   static ProgressWindow* busiest(SimStreams& streams);
@@ -189,6 +215,18 @@ class Metrics {
   RunDistribution m_exchange_source, m_exchange_receive, m_solver_step;
   RecentDistribution m_exchange_recent;
   std::vector<ExchangeMatch> m_exchange_matches;
+  // The clocks: one cockpit, one sim and one bridge are assumed, as by the
+  // matchers; these are the sources of their latest samples. The corrected
+  // pilot latency is matched again on times moved onto the monitor's clock
+  // (its 2 s window must hold across hosts whose clocks differ by hours);
+  // the round trip needs only the offsets of its two ends.
+  ClockOffsets m_clock_offsets;
+  PilotLatencyMatcher m_pilot_matcher_corrected;
+  // The uncertainty of each time moved: inputs by sequence, states by their
+  // moved wall time (the last k_max_pending of each).
+  std::map<std::int64_t, double> m_corrected_input_u, m_corrected_state_u;
+  std::uint32_t m_pilot_source = 0, m_state_source = 0, m_sources_source = 0, m_flow_source = 0;
+  Corrected m_pilot_corrected, m_exchange_corrected;
   std::array<std::uint64_t, 3> m_flow_status{};
   SimStreams m_flow_sim;  // FlowSamples.cfd_sim_time_ns
 

@@ -9,10 +9,29 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 namespace pilcfd::net {
 
 using Nanoseconds = std::chrono::nanoseconds;
+
+// Offset injection, a test / lab tool: PILCFD_CLOCK_OFFSET_NS shifts every
+// SteadyClock of the process by that many nanoseconds (now() + offset; a
+// sleep_until(t) sleeps until the same instant as before), so the header
+// wall times, PilotInput's inceptor sample times and the clock-probe replies
+// all read as another host's clock would. Pacing and durations are not
+// changed. The monitor's offset estimate must recover it (docs/monitor.md).
+inline constexpr const char* k_clock_offset_variable = "PILCFD_CLOCK_OFFSET_NS";
+inline constexpr std::int64_t k_max_clock_offset_ns = 86'400'000'000'000;  // one day
+// A whole number of ns in [-k_max_clock_offset_ns, k_max_clock_offset_ns]
+// (a leading '+' allowed); throws std::invalid_argument naming the variable,
+// the value and the range.
+Nanoseconds parse_clock_offset(std::string_view text);
+// The process's offset: the variable read once, at the first call (0 when
+// unset). Throws as parse_clock_offset for a bad value, at every call: the
+// programs call it first thing, so a bad value is refused before any work.
+Nanoseconds injected_clock_offset();
 
 class Clock {
  public:
@@ -25,11 +44,19 @@ class Clock {
   virtual bool is_wall_clock() const = 0;
 };
 
+// CLOCK_MONOTONIC, shifted by the injected offset (0 unless
+// PILCFD_CLOCK_OFFSET_NS is set).
 class SteadyClock final : public Clock {
  public:
+  SteadyClock();  // the process's injected offset
+  explicit SteadyClock(Nanoseconds offset) : m_offset(offset) {}
   Nanoseconds now() const override;
   void sleep_until(Nanoseconds t) override;
   bool is_wall_clock() const override { return true; }
+  Nanoseconds offset() const { return m_offset; }
+
+ private:
+  Nanoseconds m_offset;
 };
 
 class SteppedClock final : public Clock {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aircraft_state.h"
+#include "clock_probe.h"
 #include "flow_samples.h"
 #include "header.h"
 #include "pilot_input.h"
@@ -30,6 +31,8 @@ using Telemetry = pilcfd_msg_Telemetry;
 using Counter = pilcfd_msg_Counter;
 using SimCommand = pilcfd_msg_SimCommand;
 using Vec3f = pilcfd_msg_Vec3f;
+using ClockProbe = pilcfd_msg_ClockProbe;
+using ClockReply = pilcfd_msg_ClockReply;
 
 // One momentum source of RotorSources::source_floats: its six floats in
 // their order on the wire.
@@ -68,6 +71,8 @@ std::optional<std::string> validate(const msg::RotorSources& s);
 std::optional<std::string> validate(const msg::FlowSamples& s);
 std::optional<std::string> validate(const msg::Telemetry& s);
 std::optional<std::string> validate(const msg::SimCommand& s);
+std::optional<std::string> validate(const msg::ClockProbe& s);
+std::optional<std::string> validate(const msg::ClockReply& s);
 
 #define PILCFD_TOPIC(Type, Name, Profile)                                                  \
   template <>                                                                              \
@@ -83,6 +88,8 @@ PILCFD_TOPIC(RotorSources, "pilcfd_RotorSources", LargeExchange)
 PILCFD_TOPIC(FlowSamples, "pilcfd_FlowSamples", LargeExchange)
 PILCFD_TOPIC(Telemetry, "pilcfd_Telemetry", Telemetry)
 PILCFD_TOPIC(SimCommand, "pilcfd_SimCommand", Command)
+PILCFD_TOPIC(ClockProbe, "pilcfd_ClockProbe", ClockProbe)
+PILCFD_TOPIC(ClockReply, "pilcfd_ClockReply", ClockProbe)
 #undef PILCFD_TOPIC
 
 // Points a generated sequence at a vector's storage, without copying, for

@@ -20,6 +20,10 @@
 //   last command (a process started after "pause" is paused).
 // - Telemetry: reliable keep-last 4, volatile; a monitor that misses one
 //   window loses nothing it cannot recompute from the next.
+// - ClockProbe: ClockProbe, ClockReply. Best effort keep-last 8, volatile: a
+//   lost probe is one measurement fewer, while a retransmitted one would come
+//   back with a long delay that the minimum-delay filter throws away anyway;
+//   8 holds the replies to every monitor of a lab between two takes.
 
 #include <chrono>
 #include <cstdint>
@@ -32,7 +36,7 @@ struct dds_qos;
 
 namespace pilcfd::net {
 
-enum class QosProfile { StateStream, StateHistory, LargeExchange, Command, Telemetry };
+enum class QosProfile { StateStream, StateHistory, LargeExchange, Command, Telemetry, ClockProbe };
 
 // The plain description of a profile, testable without DDS.
 struct QosSpec {
