@@ -265,6 +265,17 @@ std::string prometheus_text(const Snapshot& s) {
                "The same pair's difference of the monitor's receive times", s.exchange_receive);
   w.family("pilcfd_monitor_exchange_unanswered_total", "counter", "RotorSources with no FlowSamples within the timeout");
   w.sample(static_cast<double>(s.exchange_unanswered));
+  w.summary_ms("pilcfd_monitor_pilot_latency_corrected_seconds",
+               "The pilot latency with both stamps moved onto the monitor's clock by the estimated offsets",
+               s.pilot_latency_corrected.values);
+  w.summary_ms("pilcfd_monitor_exchange_round_trip_corrected_seconds",
+               "The exchange round trip corrected by the sim's and the bridge's estimated clock offsets",
+               s.exchange_corrected.values);
+  w.family("pilcfd_monitor_clock_offset_seconds", "gauge", "A host's clock minus the monitor's, estimated from the clock probes");
+  for (const auto& h : s.clock_offsets) w.sample({{"host", h.host}}, h.estimate.offset_ms * 1e-3);
+  w.family("pilcfd_monitor_clock_offset_uncertainty_seconds", "gauge",
+           "Bound on the error of pilcfd_monitor_clock_offset_seconds (half the best probe delay plus the spread)");
+  for (const auto& h : s.clock_offsets) w.sample({{"host", h.host}}, h.estimate.uncertainty_ms * 1e-3);
   w.summary_ms("pilcfd_monitor_fdm_step_period_seconds",
                "Source wall time between consecutive AircraftState samples", s.fdm_period);
   w.family("pilcfd_monitor_fdm_period_overruns_total", "counter", "AircraftState periods above 1.5 x the nominal step");

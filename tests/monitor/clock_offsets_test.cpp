@@ -187,6 +187,13 @@ TEST(ClockOffsets, MetricsCorrectThePilotLatencyAndTheRoundTrip) {
             j["clock_offset_ms"]["sim"]["uncertainty"].get<double>());
   EXPECT_EQ(j["pilot_latency_corrected_ms"]["count"].get<std::uint64_t>(), 200u);
   EXPECT_TRUE(j["exchange_round_trip_corrected_ms"]["uncertainty"].is_number());
+  // /metrics: a gauge per host, in seconds.
+  const std::string metrics = prometheus_text(s);
+  const std::string gauge = "pilcfd_monitor_clock_offset_seconds{host=\"cockpit\"} ";
+  const auto at = metrics.find(gauge);
+  ASSERT_NE(at, std::string::npos) << metrics;
+  EXPECT_NEAR(std::stod(metrics.substr(at + gauge.size())), -0.7, *pl.uncertainty * 1e-3);
+  EXPECT_NE(metrics.find("pilcfd_monitor_clock_offset_uncertainty_seconds{host=\"sim\"} "), std::string::npos);
 }
 
 TEST(ClockOffsets, WithoutRepliesNothingIsCorrectedAndTheKeysSayNoData) {

@@ -164,10 +164,10 @@ TEST(Clock, SteadyClockWithAnOffsetReadsShiftedAndSleepsTheSameInstant) {
   const auto slept = plain.now() - t0;
   EXPECT_GE(slept, std::chrono::milliseconds(20));
   EXPECT_LT(slept, std::chrono::milliseconds(500));
-  // A time before the epoch of CLOCK_MONOTONIC is long past: no wait, no hang.
-  net::SteadyClock behind(-std::chrono::hours(24 * 365));
+  // A time that falls before CLOCK_MONOTONIC's epoch once the offset is
+  // taken off is long past: no wait, and no refused clock_nanosleep retried forever.
   const auto t1 = plain.now();
-  behind.sleep_until(net::Nanoseconds{-1});
+  ahead.sleep_until(std::chrono::seconds(1));
   EXPECT_LT(plain.now() - t1, std::chrono::milliseconds(100));
 }
 
