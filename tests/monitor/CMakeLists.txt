@@ -17,13 +17,16 @@ target_compile_definitions(test_monitor_dashboard PRIVATE
 add_dependencies(test_monitor_dashboard pilcfd-monitor pilcfd-monitor-load)
 
 # Clocks across processes on loopback: an offset injected into pilcfd-sim,
-# recovered by the monitor's probes; the corrected pilot latency.
+# recovered by the monitor's probes, the corrected pilot latency; one into
+# the CFD bridge of a coupled smoke run, the corrected round trip.
 pilcfd_add_gtest(NAME test_monitor_clock SOURCES clock_test.cpp
   LIBS pilcfd::net nlohmann_json::nlohmann_json LABELS functional TIMEOUT 120)
 target_compile_definitions(test_monitor_clock PRIVATE
   PILCFD_MONITOR_EXE="$<TARGET_FILE:pilcfd-monitor>" PILCFD_SIM="$<TARGET_FILE:pilcfd-sim>"
-  PILCFD_COCKPIT_EXE="$<TARGET_FILE:pilcfd-cockpit>" PILCFD_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
-add_dependencies(test_monitor_clock pilcfd-monitor pilcfd-sim pilcfd-cockpit)
+  PILCFD_COCKPIT_EXE="$<TARGET_FILE:pilcfd-cockpit>" PILCFD_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios"
+  PILCFD_LAUNCHER_EXE="$<TARGET_FILE:pilcfd>" PILCFD_BRIDGE_EXE="$<TARGET_FILE:pilcfd-cfd-bridge>"
+  PILCFD_SOLVER_EXE="$<TARGET_FILE:pilcfd-cfd-solver>")
+add_dependencies(test_monitor_clock pilcfd-monitor pilcfd-sim pilcfd-cockpit pilcfd pilcfd-cfd-bridge pilcfd-cfd-solver)
 
 # The same across hosts, in the namespace lab (root; skipped with a message
 # where ip netns is not permitted): the monitor in the sim host, the cockpit

@@ -114,6 +114,65 @@ TEST(MonitorClock, RecoversAnInjectedOffsetAndCorrectsThePilotLatency) {
   std::filesystem::remove_all(dir);
 }
 
+// The coupled smoke through the launcher, the CFD side started by a
+// --cfd-command that shifts the bridge's clock by -2 s (mpirun -x): every raw
+// round trip is then negative (clock-inconsistent), the monitor's estimate
+// of the bridge holds -2000 ms within its uncertainty, the corrected round
+// trip is close to the receive-time one (which needs no shared clock but
+// carries the monitor's own delays), and the lockstep flight is the same as
+// with no offset: the offset moves stamps, never the physics.
+TEST(MonitorClock, CorrectsTheRoundTripOfAShiftedBridgeAndFliesTheSame) {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  setenv("PILCFD_DDS_DOMAIN", std::to_string(1 + (getpid() + 7) % 200).c_str(), 1);
+  const std::string dir = ::testing::TempDir() + "pilcfd_clock_cfd_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string cfd = dir + "/cfd.sh";
+  {
+    std::ofstream f(cfd);
+    f << "#!/bin/sh\nexec mpirun --oversubscribe -x PILCFD_CLOCK_OFFSET_NS=-2000000000 -np 1 " << PILCFD_BRIDGE_EXE
+      << " \"$@\" : -np 2 " << PILCFD_SOLVER_EXE << " \"$@\"\n";
+  }
+  std::filesystem::permissions(cfd, std::filesystem::perms::owner_all);
+  const std::string scenario = std::string(PILCFD_SCENARIOS) + "/hover_ige_1R_smoke.toml";
+  test::PeerProcess shifted(PILCFD_LAUNCHER_EXE, {"run", scenario, "--out", dir + "/shifted", "--monitor", "--no-plots",
+                                                  "--cfd-command", cfd});
+  ASSERT_EQ(shifted.wait_exit(120s), 0) << shifted.output();
+  test::PeerProcess plain(PILCFD_LAUNCHER_EXE, {"run", scenario, "--out", dir + "/plain", "--no-plots"});
+  ASSERT_EQ(plain.wait_exit(120s), 0) << plain.output();
+
+  const auto j = read_json(dir + "/shifted/monitor.json");
+  const auto& procs = j["clock_offset_ms"][net::host_name()]["processes"];
+  ASSERT_TRUE(procs.contains("pilcfd-cfd-bridge")) << j["clock_offset_ms"].dump(2);
+  const auto& bridge = procs["pilcfd-cfd-bridge"];
+  EXPECT_LE(std::abs(bridge["offset"].get<double>() + 2000.0), bridge["uncertainty"].get<double>()) << bridge.dump();
+  EXPECT_EQ(j["exchange_round_trip_ms"]["count"].get<int>(), 0) << "every raw round trip is negative";
+  const auto& corrected = j["exchange_round_trip_corrected_ms"];
+  const auto& receive = j["exchange_round_trip_receive_ms"];
+  ASSERT_GT(corrected["count"].get<int>(), 50) << corrected.dump();
+  EXPECT_EQ(corrected["negative"].get<int>(), 0);
+  // The receive-time figure adds the monitor's delays in taking each sample
+  // (a few ms on a loaded machine), either way.
+  EXPECT_NEAR(corrected["p50"].get<double>(), receive["p50"].get<double>(), corrected["uncertainty"].get<double>() + 5.0)
+      << corrected.dump() << receive.dump();
+  std::cout << "round trip p50: corrected " << corrected["p50"].get<double>() << " ms (uncertainty p50 "
+            << corrected["uncertainty_p50"].get<double>() << ", max " << corrected["uncertainty"].get<double>()
+            << " ms), receive-time " << receive["p50"].get<double>() << " ms; bridge offset "
+            << bridge["offset"].get<double>() << " ms +- " << bridge["uncertainty"].get<double>() << " ms\n";
+
+  // The same flight: every column but the step's wall time (the last).
+  auto without_wall = [](const std::string& path) {
+    std::ifstream in(path);
+    std::string all, line;
+    while (std::getline(in, line)) all += line.substr(0, line.rfind(',')) + "\n";
+    return all;
+  };
+  const std::string a = without_wall(dir + "/shifted/timeseries.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, without_wall(dir + "/plain/timeseries.csv"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(MonitorClock, BadOffsetIsRefusedWithStatus2BeforeAnyWork) {
   const std::string dir = ::testing::TempDir() + "pilcfd_clock_bad_" + std::to_string(getpid());
   for (const char* bad : {"PILCFD_CLOCK_OFFSET_NS=1.5", "PILCFD_CLOCK_OFFSET_NS=99999999999999999",
