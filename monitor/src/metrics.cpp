@@ -88,7 +88,6 @@ void Metrics::on_pilot(const PilotRecord& r, std::int64_t receive_ns) {
     ++m_pilot_lost_flagged;  // the sim does not fly it: no latency to measure
     return;
   }
-  m_pilot_source = r.header.source_id;
   m_pilot_matches.clear();
   m_pilot_matcher.on_pilot(r.header.sequence, r.inceptor_sample_wall_ns, m_pilot_matches);
   record_pilot_matches(receive_ns);
@@ -207,7 +206,6 @@ void Metrics::on_state(const StateRecord& r, std::int64_t receive_ns) {
   s.last_wall_ns = r.header.source_wall_ns;
 
   m_pilot_matches.clear();
-  m_state_source = r.header.source_id;
   m_pilot_matcher.on_state(r.header.sequence, r.pilot_input_sequence, r.header.source_wall_ns, m_pilot_matches);
   record_pilot_matches(receive_ns);
   if (const auto theta = m_clock_offsets.of(r.header.source_id)) {

@@ -215,17 +215,17 @@ class Metrics {
   RunDistribution m_exchange_source, m_exchange_receive, m_solver_step;
   RecentDistribution m_exchange_recent;
   std::vector<ExchangeMatch> m_exchange_matches;
-  // The clocks: one cockpit, one sim and one bridge are assumed, as by the
-  // matchers; these are the sources of their latest samples. The corrected
-  // pilot latency is matched again on times moved onto the monitor's clock
-  // (its 2 s window must hold across hosts whose clocks differ by hours);
-  // the round trip needs only the offsets of its two ends.
+  // The clocks. The corrected pilot latency is matched again on times moved
+  // onto the monitor's clock as they come (its 2 s window must hold across
+  // hosts whose clocks differ by hours); the round trip needs only the
+  // offsets of its two ends: one sim and one bridge are assumed, as by the
+  // matcher, and these are the sources of their latest samples.
   ClockOffsets m_clock_offsets;
   PilotLatencyMatcher m_pilot_matcher_corrected;
   // The uncertainty of each time moved: inputs by sequence, states by their
   // moved wall time (the last k_max_pending of each).
   std::map<std::int64_t, double> m_corrected_input_u, m_corrected_state_u;
-  std::uint32_t m_pilot_source = 0, m_state_source = 0, m_sources_source = 0, m_flow_source = 0;
+  std::uint32_t m_sources_source = 0, m_flow_source = 0;
   Corrected m_pilot_corrected, m_exchange_corrected;
   std::array<std::uint64_t, 3> m_flow_status{};
   SimStreams m_flow_sim;  // FlowSamples.cfd_sim_time_ns
