@@ -15,6 +15,7 @@ constexpr std::array<std::pair<QosProfile, std::string_view>, 6> k_names{{
     {QosProfile::Command, "command"},
     {QosProfile::Telemetry, "telemetry"},
     {QosProfile::Interop, "interop"},
+    {QosProfile::ClockProbe, "clock_probe"},
 }};
 }  // namespace
 
@@ -71,6 +72,10 @@ QosSpec qos_spec(QosProfile profile) {
       s.depth = 1;
       s.transient_local = true;
       s.max_blocking = 10ms;
+      break;
+    case QosProfile::ClockProbe:
+      s.reliable = false;
+      s.depth = 8;
       break;
   }
   return s;

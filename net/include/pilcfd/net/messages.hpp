@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aircraft_state.h"
+#include "clock_probe.h"
 #include "flow_samples.h"
 #include "header.h"
 #include "interop_state.h"
@@ -32,6 +33,8 @@ using Counter = pilcfd_msg_Counter;
 using SimCommand = pilcfd_msg_SimCommand;
 using Vec3f = pilcfd_msg_Vec3f;
 using AircraftStateInterop = pilcfd_msg_AircraftStateInterop;
+using ClockProbe = pilcfd_msg_ClockProbe;
+using ClockReply = pilcfd_msg_ClockReply;
 
 // One momentum source of RotorSources::source_floats: its six floats in
 // their order on the wire.
@@ -92,6 +95,8 @@ inline void set_header(msg::AircraftStateInterop& s, const msg::Header& h) {
   s.source_wall_time_ns = h.source_wall_time_ns;
   s.source_id = h.source_id;
 }
+std::optional<std::string> validate(const msg::ClockProbe& s);
+std::optional<std::string> validate(const msg::ClockReply& s);
 
 #define PILCFD_TOPIC(Type, Name, Profile)                                                  \
   template <>                                                                              \
@@ -108,6 +113,8 @@ PILCFD_TOPIC(FlowSamples, "pilcfd_FlowSamples", LargeExchange)
 PILCFD_TOPIC(Telemetry, "pilcfd_Telemetry", Telemetry)
 PILCFD_TOPIC(SimCommand, "pilcfd_SimCommand", Command)
 PILCFD_TOPIC(AircraftStateInterop, "pilcfd_AircraftStateInterop", Interop)
+PILCFD_TOPIC(ClockProbe, "pilcfd_ClockProbe", ClockProbe)
+PILCFD_TOPIC(ClockReply, "pilcfd_ClockReply", ClockProbe)
 #undef PILCFD_TOPIC
 
 // Points a generated sequence at a vector's storage, without copying, for

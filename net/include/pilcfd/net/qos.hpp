@@ -26,6 +26,10 @@
 //   keep-last 1 (serves volatile readers, and a tool started late gets the
 //   newest state at once), no deadline (the rate is a run option; an offered
 //   deadline would refuse readers asking for none shorter than it).
+// - ClockProbe: ClockProbe, ClockReply. Best effort keep-last 8, volatile: a
+//   lost probe is one measurement fewer, while a retransmitted one would come
+//   back with a long delay that the minimum-delay filter throws away anyway;
+//   8 holds the replies to every monitor of a lab between two takes.
 
 #include <chrono>
 #include <cstdint>
@@ -38,7 +42,7 @@ struct dds_qos;
 
 namespace pilcfd::net {
 
-enum class QosProfile { StateStream, StateHistory, LargeExchange, Command, Telemetry, Interop };
+enum class QosProfile { StateStream, StateHistory, LargeExchange, Command, Telemetry, Interop, ClockProbe };
 
 // The plain description of a profile, testable without DDS.
 struct QosSpec {
