@@ -8,7 +8,7 @@
 namespace pilcfd::net {
 
 namespace {
-constexpr std::array<std::pair<QosProfile, std::string_view>, 6> k_names{{
+constexpr std::array<std::pair<QosProfile, std::string_view>, 7> k_names{{
     {QosProfile::StateStream, "state_stream"},
     {QosProfile::StateHistory, "state_history"},
     {QosProfile::LargeExchange, "large_exchange"},
