@@ -4,6 +4,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "grid/axis.hpp"
 #include "pilcfd/common/config.hpp"
@@ -130,7 +131,15 @@ void read_grid(const Table& grid, CaseConfig& c) {
     for (std::size_t d = 0; d < 3; ++d) {
       if (clo[d] < lo[d] - 1e-9 || !(clo[d] < chi[d]) || chi[d] > hi[d] + 1e-9)
         throw grid.error("core_min_ft", "need domain_min <= core_min < core_max <= domain_max on every axis");
-      c.faces[d] = stretched_axis(AxisSpec{lo[d], hi[d], clo[d], chi[d], h, ratio});
+      try {
+        c.faces[d] = stretched_axis(AxisSpec{lo[d], hi[d], clo[d], chi[d], h, ratio});
+      } catch (const std::invalid_argument& e) {
+        // More than 100,000 cells on one axis (a domain far larger than its
+        // spacing and stretch can span): refused naming the keys.
+        throw grid.error("domain_max_ft", std::string("axis ") + "xyz"[d] + ": " + e.what() +
+                                              " (domain, core_spacing_ft and max_stretch_ratio give more than "
+                                              "100000 cells on this axis)");
+      }
     }
   }
   c.min_spacing_m = 1e300;

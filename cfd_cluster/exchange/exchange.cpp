@@ -18,10 +18,19 @@ double real(std::int64_t w) { return std::bit_cast<double>(w); }
 
 bool finite3(const std::array<double, 3>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
-// Largest counts an exchange may carry (an 11,000-point exchange is the
-// design size; these bound the memory a malformed sample can ask for).
-constexpr std::size_t kMaxSources = 2'000'000;
-constexpr std::size_t kMaxQueries = 200'000;
+constexpr std::size_t kMaxSources = kMaxExchangeSources;
+constexpr std::size_t kMaxQueries = kMaxExchangeQueries;
+// Longest reason a reply may carry, bytes.
+constexpr std::size_t kMaxReasonBytes = 65'536;
+
+// A count read from a message, refused (std::runtime_error naming `what`)
+// outside [0, max]: a malformed header must not size the receive buffers.
+std::size_t bounded_count(std::int64_t v, std::size_t max, const char* what) {
+  if (v < 0 || static_cast<std::uint64_t>(v) > max)
+    throw std::runtime_error(std::string("exchange message: ") + what + " " + std::to_string(v) + " outside [0, " +
+                             std::to_string(max) + "]");
+  return static_cast<std::size_t>(v);
+}
 
 }  // namespace
 
@@ -74,13 +83,18 @@ void pack_header(const Exchange& x, std::int64_t* w) {
 }
 
 void unpack_header(const std::int64_t* w, Exchange& x) {
+  if (w[0] != static_cast<std::int64_t>(ExchangeKind::advance) && w[0] != static_cast<std::int64_t>(ExchangeKind::stop))
+    throw std::runtime_error("exchange message: kind " + std::to_string(w[0]) + " is neither advance (1) nor stop (2)");
+  const std::size_t sources = bounded_count(w[5], kMaxSources, "source count");
+  const std::size_t queries = bounded_count(w[6], kMaxQueries, "query count");
+  const std::size_t aircraft = bounded_count(w[4], 0xffff'ffffu, "aircraft id");
   x.kind = static_cast<ExchangeKind>(w[0]);
   x.sequence = static_cast<std::uint64_t>(w[1]);
   x.sim_time_ns = w[2];
   x.advance_ns = w[3];
-  x.aircraft_id = static_cast<std::uint32_t>(w[4]);
-  x.sources.resize(static_cast<std::size_t>(w[5]));
-  x.queries.resize(static_cast<std::size_t>(w[6]));
+  x.aircraft_id = static_cast<std::uint32_t>(aircraft);
+  x.sources.resize(sources);
+  x.queries.resize(queries);
   for (std::size_t d = 0; d < 3; ++d) {
     x.cylinder.hub_m[d] = real(w[7 + d]);
     x.cylinder.axis[d] = real(w[10 + d]);
@@ -135,6 +149,8 @@ void pack_reply_header(const Reply& r, std::int64_t* w) {
 }
 
 void unpack_reply_header(const std::int64_t* w, Reply& r) {
+  if (w[1] < static_cast<std::int64_t>(ReplyStatus::ok) || w[1] > static_cast<std::int64_t>(ReplyStatus::failed))
+    throw std::runtime_error("exchange reply: status " + std::to_string(w[1]) + " outside [0, 2]");
   r.sequence = static_cast<std::uint64_t>(w[0]);
   r.status = static_cast<ReplyStatus>(w[1]);
   r.cfd_time_ns = w[2];
@@ -142,8 +158,8 @@ void unpack_reply_header(const std::int64_t* w, Reply& r) {
   r.steps = w[4];
   r.substeps = w[5];
   r.poisson_cycles = w[6];
-  r.velocity_mps.resize(static_cast<std::size_t>(w[7]));
-  r.reason.resize(static_cast<std::size_t>(w[8]));
+  r.velocity_mps.resize(bounded_count(w[7], kMaxQueries, "velocity count"));
+  r.reason.resize(bounded_count(w[8], kMaxReasonBytes, "reason length"));
   r.sources_outside_domain = w[9];
   r.force_outside_domain_N = real(w[10]);
 }
@@ -189,6 +205,13 @@ class LineReader {
     if (m_line.rfind(key, 0) != 0) fail("need '" + key + "'");
     return m_line.size() > key.size() + 1 ? m_line.substr(key.size() + 1) : std::string();
   }
+  // The next line's single value after `key`, a whole number in [0, max].
+  std::size_t count(const std::string& key, double max) {
+    const double v = keyed(key, 1)[0];
+    if (!(v >= 0.0 && v <= max) || v != std::floor(v))
+      fail("'" + key + "' must be a whole number in [0, " + std::to_string(static_cast<std::uint64_t>(max)) + "]");
+    return static_cast<std::size_t>(v);
+  }
   std::vector<double> row(std::size_t n) {
     next();
     const auto f = split_fields(m_line);
@@ -221,7 +244,8 @@ class LineReader {
   int m_lineno = 0;
 };
 
-std::size_t count(double v) { return static_cast<std::size_t>(std::llround(v)); }
+// Largest sequence number a text file can state exactly (a double's 53 bits).
+constexpr double kMaxExactCount = 9007199254740992.0;
 
 }  // namespace
 
@@ -255,25 +279,28 @@ void write_exchange_file(const std::filesystem::path& file, const Exchange& x) {
 Exchange read_exchange_file(const std::filesystem::path& file) {
   LineReader in(file);
   Exchange x;
-  x.kind = static_cast<ExchangeKind>(std::llround(in.keyed("kind", 1)[0]));
-  x.sequence = count(in.keyed("sequence", 1)[0]);
+  const std::size_t kind = in.count("kind", 2);
+  if (kind == 0) throw std::runtime_error(file.string() + ": kind 0 is neither advance (1) nor stop (2)");
+  x.kind = static_cast<ExchangeKind>(kind);
+  x.sequence = in.count("sequence", kMaxExactCount);
   x.sim_time_ns = std::llround(in.keyed("sim_time_ns", 1)[0]);
   x.advance_ns = std::llround(in.keyed("advance_ns", 1)[0]);
-  x.aircraft_id = static_cast<std::uint32_t>(count(in.keyed("aircraft_id", 1)[0]));
+  x.aircraft_id = static_cast<std::uint32_t>(in.count("aircraft_id", 4294967295.0));
   const auto hub = in.keyed("hub_m", 3), axis = in.keyed("axis", 3);
   for (std::size_t d = 0; d < 3; ++d) { x.cylinder.hub_m[d] = hub[d]; x.cylinder.axis[d] = axis[d]; }
   x.cylinder.radius_m = in.keyed("radius_m", 1)[0];
   x.cylinder.half_height_m = in.keyed("half_height_m", 1)[0];
-  x.sources.resize(count(in.keyed("sources", 1)[0]));
-  for (SourcePoint& p : x.sources) {
+  // Points are appended as their rows are read, so a count the file does
+  // not hold fails at its end instead of sizing the vector first.
+  const std::size_t sources = in.count("sources", kMaxSources);
+  for (std::size_t i = 0; i < sources; ++i) {
     const auto v = in.row(6);
-    p.x_m = {v[0], v[1], v[2]};
-    p.f_N = {v[3], v[4], v[5]};
+    x.sources.push_back(SourcePoint{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}});
   }
-  x.queries.resize(count(in.keyed("queries", 1)[0]));
-  for (auto& q : x.queries) {
+  const std::size_t queries = in.count("queries", kMaxQueries);
+  for (std::size_t i = 0; i < queries; ++i) {
     const auto v = in.row(3);
-    q = {v[0], v[1], v[2]};
+    x.queries.push_back({v[0], v[1], v[2]});
   }
   return x;
 }
@@ -295,8 +322,8 @@ void write_reply_file(const std::filesystem::path& file, const Reply& r) {
 Reply read_reply_file(const std::filesystem::path& file) {
   LineReader in(file);
   Reply r;
-  r.sequence = count(in.keyed("sequence", 1)[0]);
-  r.status = static_cast<ReplyStatus>(std::llround(in.keyed("status", 1)[0]));
+  r.sequence = in.count("sequence", kMaxExactCount);
+  r.status = static_cast<ReplyStatus>(in.count("status", 2));
   r.cfd_time_ns = std::llround(in.keyed("cfd_time_ns", 1)[0]);
   r.wall_ns = std::llround(in.keyed("wall_ns", 1)[0]);
   const auto st = in.keyed("steps", 3);
@@ -307,10 +334,10 @@ Reply read_reply_file(const std::filesystem::path& file) {
   r.sources_outside_domain = std::llround(out[0]);
   r.force_outside_domain_N = out[1];
   r.reason = in.keyed_text("reason");
-  r.velocity_mps.resize(count(in.keyed("velocities", 1)[0]));
-  for (auto& v : r.velocity_mps) {
+  const std::size_t velocities = in.count("velocities", kMaxQueries);
+  for (std::size_t i = 0; i < velocities; ++i) {
     const auto x = in.row(3);
-    v = {x[0], x[1], x[2]};
+    r.velocity_mps.push_back({x[0], x[1], x[2]});
   }
   return r;
 }

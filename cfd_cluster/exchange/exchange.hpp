@@ -51,11 +51,20 @@ struct Reply {
 // tolerance: float32 positions).
 std::optional<std::string> check_exchange(const Exchange& x, double dt_s);
 
+// Largest counts an exchange may carry (an 11,000-point exchange is the
+// design size; these bound the memory a malformed message can ask for, and
+// are the net layer's k_max_source_points / k_max_query_points, which
+// refuse a larger RotorSources before it gets here). unpack_header and the
+// file readers refuse larger counts with std::runtime_error.
+inline constexpr std::size_t kMaxExchangeSources = 2'000'000;
+inline constexpr std::size_t kMaxExchangeQueries = 200'000;
+
 // Packing for the intercommunicator (64-bit words; doubles bit for bit).
 inline constexpr std::size_t kExchangeHeaderWords = 16;
 void pack_header(const Exchange& x, std::int64_t* words);
 // Kind, sequence, times, cylinder and counts (sources and queries are
-// resized, not filled).
+// resized, not filled). Throws std::runtime_error for a kind other than
+// advance or stop, or a count or aircraft id out of range, before resizing.
 void unpack_header(const std::int64_t* words, Exchange& x);
 void pack_sources(const Exchange& x, std::vector<double>& out);     // 6 per point
 void unpack_sources(const std::vector<double>& in, Exchange& x);
@@ -64,7 +73,8 @@ void unpack_queries(const std::vector<double>& in, Exchange& x);
 
 inline constexpr std::size_t kReplyHeaderWords = 12;
 void pack_reply_header(const Reply& r, std::int64_t* words);
-// Everything but the velocities (resized) and the reason (resized).
+// Everything but the velocities (resized) and the reason (resized). Throws
+// std::runtime_error for a status or a count out of range, before resizing.
 void unpack_reply_header(const std::int64_t* words, Reply& r);
 
 // The file exchange of the coupling study: each exchange written as text to

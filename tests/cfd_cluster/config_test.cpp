@@ -105,3 +105,16 @@ TEST(CaseConfig, OutOfRangeValueNamesTheRange) {
                                       kBase.substr(kBase.find("[cfd.numerics]")));
   EXPECT_NE(m.find("max_stretch_ratio"), std::string::npos) << m;
 }
+
+// Regression of pilcfd_case_fuzz's finding: a domain far larger than its
+// core spacing and stretch can span (here 915,040 ft up with no stretching)
+// escaped as std::invalid_argument "stretched_axis: too many cells", naming
+// neither the file nor a key; it is a ConfigError naming both.
+TEST(CaseConfig, AxisWithTooManyCellsNamesTheFileAndKey) {
+  auto huge = std::string(kBase).replace(kBase.find("domain_max_ft = [200.0, 100.0, 200.0]"), 37,
+                                         "domain_max_ft = [200.0, 100.0, 915040.0]\nmax_stretch_ratio = 1.0");
+  const auto m = refusal("axis_cells", huge);
+  EXPECT_NE(m.find("pilcfd_cfg_axis_cells.toml"), std::string::npos) << m;
+  EXPECT_NE(m.find("cfd.grid.domain_max_ft"), std::string::npos) << m;
+  EXPECT_NE(m.find("axis z"), std::string::npos) << m;
+}

@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "exchange/exchange.hpp"
@@ -181,4 +182,76 @@ TEST(Cylinder, ContainsAndBoundsFollowTheAxis) {
   EXPECT_GT(inside, 100);
   EXPECT_TRUE(c.meets_box({2.5, 0.0, 0.0}, {10.0, 10.0, 10.0}));
   EXPECT_FALSE(c.meets_box({5.0, 0.0, 0.0}, {10.0, 10.0, 10.0}));
+}
+
+// Regressions of pilcfd_exchange_fuzz's findings: a header or file whose
+// counts are negative or huge made the decoder size its vectors from them
+// (a 0x300000000000-byte allocation: ASan's allocation-size-too-big); an
+// aircraft id above 32 bits was truncated silently. Each is now refused
+// with std::runtime_error, naming what is wrong, before any allocation.
+TEST(Exchange, MalformedCountsAreRefusedBeforeAnyAllocation) {
+  const Exchange x = sample_exchange();
+  std::vector<std::int64_t> good(kExchangeHeaderWords);
+  pack_header(x, good.data());
+  auto refused = [&](std::size_t word, std::int64_t value, const std::string& says) {
+    std::vector<std::int64_t> w = good;
+    w[word] = value;
+    Exchange y;
+    try {
+      unpack_header(w.data(), y);
+      ADD_FAILURE() << "word " << word << " = " << value << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(y.sources.empty() && y.queries.empty());
+  };
+  refused(5, -1, "source count -1");
+  refused(5, 0x100000000000LL, "source count");
+  refused(5, static_cast<std::int64_t>(kMaxExchangeSources) + 1, "outside [0, 2000000]");
+  refused(6, -7, "query count -7");
+  refused(6, static_cast<std::int64_t>(kMaxExchangeQueries) + 1, "query count");
+  refused(4, 1LL << 32, "aircraft id");
+  refused(0, 3, "kind 3");
+  // The largest counts allowed still decode.
+  std::vector<std::int64_t> w = good;
+  w[6] = static_cast<std::int64_t>(kMaxExchangeQueries);
+  Exchange y;
+  unpack_header(w.data(), y);
+  EXPECT_EQ(y.queries.size(), kMaxExchangeQueries);
+
+  std::vector<std::int64_t> rw(kReplyHeaderWords, 0);
+  rw[7] = -2;
+  Reply r;
+  EXPECT_THROW(unpack_reply_header(rw.data(), r), std::runtime_error);
+  rw[7] = 1;
+  rw[8] = 1LL << 40;  // reason length
+  EXPECT_THROW(unpack_reply_header(rw.data(), r), std::runtime_error);
+  rw[8] = 0;
+  rw[1] = 3;  // status
+  EXPECT_THROW(unpack_reply_header(rw.data(), r), std::runtime_error);
+
+  const auto dir = std::filesystem::temp_directory_path() / "pilcfd_exchange_counts_test";
+  std::filesystem::create_directories(dir);
+  const auto f = dir / "x.txt";
+  for (const char* count : {"-1", "1e18", "2.5", "2000001"}) {
+    std::ofstream(f) << "kind 1\nsequence 1\nsim_time_ns 0\nadvance_ns 20000000\naircraft_id 0\nhub_m 0 0 0\n"
+                        "axis 0 0 1\nradius_m 1\nhalf_height_m 1\nsources " << count << "\n";
+    try {
+      (void)read_exchange_file(f);
+      ADD_FAILURE() << "sources " << count << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("'sources' must be a whole number in [0, 2000000]"), std::string::npos)
+          << e.what();
+    }
+  }
+  // A count the file does not hold fails at its end.
+  std::ofstream(f) << "kind 1\nsequence 1\nsim_time_ns 0\nadvance_ns 20000000\naircraft_id 0\nhub_m 0 0 0\n"
+                      "axis 0 0 1\nradius_m 1\nhalf_height_m 1\nsources 1999999\n0 0 0 0 0 -1\n";
+  try {
+    (void)read_exchange_file(f);
+    ADD_FAILURE() << "a file short of its count was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("unexpected end of file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
