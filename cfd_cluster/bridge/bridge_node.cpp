@@ -144,15 +144,17 @@ class Bridge {
       m_last_sequence = s.header.sequence_number;
       Exchange x = from_sample(s);
       if (auto why = check_exchange(x, m_cfg.dt_s)) {
+        ++m_check_refused;
         refuse(x.sequence, x.aircraft_id, "RotorSources " + std::to_string(x.sequence) + " refused: " + *why);
         return;
       }
       m_waiting.push_back(std::move(x));
     });
-    // Samples the net layer refused (non-finite values) never reach the
-    // callback; answer the sequence they took so the sim is not left waiting.
+    // Samples the net layer refused (non-finite values, counts) never reach
+    // the callback; answer the sequence they took so the sim is not left
+    // waiting. A stale one (an old sequence again) took no new sequence.
     const auto& c = m_sources.counters();
-    while (m_rejected < c.rejected) {
+    while (m_rejected < c.rejected - c.by_reason[static_cast<std::size_t>(net::RejectReason::stale)]) {
       ++m_rejected;
       ++m_received;
       ++m_last_sequence;
@@ -265,7 +267,11 @@ class Bridge {
     m_telemetry.set_counter("flow_samples_published", m_published);
     m_telemetry.set_counter("flow_failed", m_status_count[2]);
     m_telemetry.set_counter("flow_degraded", m_status_count[1]);
-    m_telemetry.set_rejected(m_rejected);
+    net::RejectionCounts by_reason = m_sources.counters().by_reason;
+    net::add_rejections(by_reason, m_commands.counters().by_reason);
+    m_telemetry.set_rejected(m_sources.counters().rejected + m_commands.counters().rejected);
+    m_telemetry.set_rejections(by_reason);
+    m_telemetry.set_counter("rotor_sources_refused_by_check", m_check_refused);
   }
 
   int finish(const std::string& reason, bool solver_lost) {
@@ -358,6 +364,7 @@ class Bridge {
   bool m_first_seen = false;
   std::chrono::steady_clock::time_point m_last_sources;
   std::uint64_t m_received = 0, m_published = 0, m_rejected = 0, m_last_sequence = 0;
+  std::uint64_t m_check_refused = 0;  // RotorSources check_exchange refused (the CFD's own context)
   std::uint64_t m_status_count[3] = {0, 0, 0};
   std::int64_t m_cfd_time_ns = 0;
   std::int64_t m_scheduled_ns = 0;  // CFD time at the end of everything forwarded to the solver

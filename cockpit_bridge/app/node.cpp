@@ -242,6 +242,7 @@ void CockpitNode::on_inceptor_tick(net::Nanoseconds due) {
 void CockpitNode::on_telemetry_tick() {
   const InceptorCounters inceptor = m_inceptor ? m_inceptor->counters() : InceptorCounters{};
   m_telemetry.set_rejected(inceptor.rejected_packets + m_state_reader.counters().rejected);
+  m_telemetry.set_rejections(m_state_reader.counters().by_reason);
   if (m_inceptor_timer && m_inceptor_timer->missed() > m_missed_reported) {
     m_telemetry.count_deadline_miss(m_inceptor_timer->missed() - m_missed_reported);
     m_missed_reported = m_inceptor_timer->missed();

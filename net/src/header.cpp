@@ -45,4 +45,17 @@ std::uint64_t SequenceTracker::observe(std::uint32_t source_id, std::uint64_t se
   return missing;
 }
 
+std::optional<std::uint64_t> SampleFreshness::stale(std::uint64_t writer, std::uint64_t instance,
+                                                    std::uint64_t sequence) {
+  auto [it, added] = m_newest.try_emplace({writer, instance}, sequence);
+  if (added) {
+    return std::nullopt;
+  }
+  if (sequence <= it->second) {
+    return it->second;
+  }
+  it->second = sequence;
+  return std::nullopt;
+}
+
 }  // namespace pilcfd::net

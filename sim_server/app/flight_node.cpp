@@ -349,7 +349,14 @@ class CoupledSide final : public InflowPart {
     }
     m_links.telemetry().set_counter("exchanges", m_coupling.figures().exchanges);
     m_links.telemetry().set_counter("exchanges_answered", m_coupling.figures().answered);
-    m_links.telemetry().set_counter("cfd_replies_rejected", m_coupling.figures().rejected);
+    const coupling::CouplingFigures& f = m_coupling.figures();
+    m_links.telemetry().set_counter("cfd_replies_rejected", f.rejected);
+    m_links.telemetry().set_rejections(m_link.rejections(), "flow_samples_rejected_");
+    for (std::size_t i = 0; i < f.rejected_by.size(); ++i)
+      if (f.rejected_by[i] > 0)
+        m_links.telemetry().set_counter(std::string("cfd_replies_rejected_") +
+                                            coupling::reply_refusal_name(static_cast<coupling::ReplyRefusal>(i)),
+                                        f.rejected_by[i]);
     m_links.telemetry().set_counter("cfd_fallbacks", m_coupling.figures().fallbacks);
   }
 
@@ -500,6 +507,7 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
       auto& tel = links.telemetry();
       tel.record_step(step_wall_s, run.dt_s());
       tel.set_rejected(links.rejected());
+      tel.set_rejections(links.rejections());
       tel.set_counter("aircraft_state_written", links.states_written());
       tel.set_counter("pilot_inputs_received", links.pilot_inputs_received());
       tel.tick(ns_of(r.t_s));

@@ -55,6 +55,12 @@ class SimLinks {
   std::uint64_t rejected() const {
     return m_pilot_reader.counters().rejected + m_command_reader.counters().rejected;
   }
+  // The same by reason.
+  net::RejectionCounts rejections() const {
+    net::RejectionCounts r = m_pilot_reader.counters().by_reason;
+    net::add_rejections(r, m_command_reader.counters().by_reason);
+    return r;
+  }
 
  private:
   net::Clock& m_wall;
@@ -92,6 +98,8 @@ class CfdLink {
   // CFD simulated seconds per second of solver wall time, over the accepted replies.
   double solver_real_time_factor() const { return m_solver_wall_s > 0 ? m_advanced_s / m_solver_wall_s : 0.0; }
   std::uint64_t lost_samples() const { return m_reader.counters().lost; }
+  // FlowSamples the message layer refused, by reason.
+  const net::RejectionCounts& rejections() const { return m_reader.counters().by_reason; }
 
  private:
   net::Clock& m_wall;

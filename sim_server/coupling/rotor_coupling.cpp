@@ -122,6 +122,7 @@ void RotorCoupling::event(double t_s, const std::string& what) { m_fig.events.pu
 bool RotorCoupling::receive(std::uint64_t answers_sequence, double cfd_time_s, ReplyStatus status,
                             std::span<const Vec3> velocity_cfd_mps, std::string* why) {
   std::string reason;
+  ReplyRefusal kind = ReplyRefusal::unasked;
   auto it = m_outstanding.find(answers_sequence);
   if (it == m_outstanding.end() || answers_sequence <= m_last_accepted_seq) {
     reason = "FlowSamples answers sequence " + std::to_string(answers_sequence) +
@@ -132,8 +133,10 @@ bool RotorCoupling::receive(std::uint64_t answers_sequence, double cfd_time_s, R
     if (why != nullptr) *why = "not current (degraded)";
     return false;
   } else if (status == ReplyStatus::failed) {
+    kind = ReplyRefusal::failed;
     reason = "FlowSamples for sequence " + std::to_string(answers_sequence) + " reports that the CFD failed the step";
   } else if (cfd_time_s > it->second.cfd_time_s + 1e-6 || (m_flow_cfd_time_s && cfd_time_s <= *m_flow_cfd_time_s)) {
+    kind = ReplyRefusal::stale;
     reason = "FlowSamples for sequence " + std::to_string(answers_sequence) + " is at CFD time " + seconds(cfd_time_s) +
              "; the request asked for " + seconds(it->second.cfd_time_s) + " and the last accepted flow was at " +
              seconds(m_flow_cfd_time_s.value_or(0.0));
@@ -141,13 +144,14 @@ bool RotorCoupling::receive(std::uint64_t answers_sequence, double cfd_time_s, R
     try {
       m_inflow.set(velocity_cfd_mps, m_far_field_wind_ned);
     } catch (const std::invalid_argument& e) {
+      kind = velocity_cfd_mps.size() != m_inflow.expected_count() ? ReplyRefusal::count : ReplyRefusal::values;
       reason = e.what();
     }
   }
   const double t_now = it != m_outstanding.end() ? it->second.cfd_time_s : 0.0;
   if (!reason.empty()) {
     if (why != nullptr) *why = reason;
-    refuse_unseen(reason, t_now);
+    refuse(kind, reason, t_now);
     return false;
   }
   for (const Vec3& v : velocity_cfd_mps) m_fig.max_speed_mps = std::max(m_fig.max_speed_mps, v.norm());
@@ -160,8 +164,23 @@ bool RotorCoupling::receive(std::uint64_t answers_sequence, double cfd_time_s, R
   return true;
 }
 
-void RotorCoupling::refuse_unseen(const std::string& why, double t_s) {
+const char* reply_refusal_name(ReplyRefusal r) {
+  switch (r) {
+    case ReplyRefusal::unasked: return "unasked";
+    case ReplyRefusal::stale: return "stale";
+    case ReplyRefusal::count: return "count";
+    case ReplyRefusal::values: return "values";
+    case ReplyRefusal::failed: return "failed";
+    case ReplyRefusal::layer: return "layer";
+  }
+  return "unknown";
+}
+
+void RotorCoupling::refuse_unseen(const std::string& why, double t_s) { refuse(ReplyRefusal::layer, why, t_s); }
+
+void RotorCoupling::refuse(ReplyRefusal kind, const std::string& why, double t_s) {
   ++m_fig.rejected;
+  ++m_fig.rejected_by[static_cast<std::size_t>(kind)];
   m_refused_since = true;
   event(t_s, "refused a CFD reply: " + why);
 }

@@ -18,6 +18,7 @@
 // loads all along, so they are warm). Each switch is an event; each switch
 // away from the CFD is a fallback.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -44,10 +45,24 @@ struct ExchangeRequest {
   std::vector<Vec3> queries;  // disk points, then the control points
 };
 
+// Why the flight model refused a CFD reply (the context checks: what only
+// the requests it sent can tell).
+enum class ReplyRefusal : std::uint8_t {
+  unasked,   // answers no outstanding request (never sent, already answered or passed over)
+  stale,     // CFD time later than asked, or not newer than the last accepted flow
+  count,     // velocity count is not the query count of the request
+  values,    // a velocity the inflow model cannot take (non-finite)
+  failed,    // the CFD reports that it failed the step
+  layer,     // refused by the message layer's validation before it got here
+};
+inline constexpr std::size_t k_reply_refusals = 6;
+const char* reply_refusal_name(ReplyRefusal r);  // "unasked", "stale", ...
+
 struct CouplingFigures {
   std::uint64_t exchanges = 0;  // requests sent
   std::uint64_t answered = 0;   // accepted replies
   std::uint64_t rejected = 0;   // refused replies (count, sequence, failed step, non-finite)
+  std::array<std::uint64_t, k_reply_refusals> rejected_by{};  // the same by ReplyRefusal
   std::uint64_t degraded = 0;   // replies the CFD marked as not current, passed over
   std::uint64_t fallbacks = 0;  // switches from the CFD to the flight model's own inflow
   double max_staleness_s = 0.0; // over the steps flown on the CFD
@@ -114,6 +129,7 @@ class RotorCoupling {
  private:
   DiskPose pose_of(const fdm::StateVector& x, const fdm::Diagnostics& d) const;
   void event(double t_s, const std::string& what);
+  void refuse(ReplyRefusal kind, const std::string& why, double t_s);
 
   scenario::CouplingSettings m_settings;
   double m_dt_s;

@@ -224,6 +224,56 @@ TEST_F(NetFunctional, NonFiniteSampleIsRejectedAndCounted) {
   EXPECT_EQ(reader.counters().lost, 0u);
 }
 
+// Through DDS: a writer that replays old headers (forward() with the
+// sequence numbers it chooses) and sends out-of-range values past its own
+// check; the reader drops each, counts it under its reason, and hands on the
+// rest in order. (An enum outside its values cannot be sent this way:
+// Cyclone's serialiser refuses it, as its receive-side check would.)
+TEST_F(NetFunctional, StaleAndOutOfRangeSamplesAreRejectedAndCountedByReason) {
+  net::SteadyClock clock;
+  net::Participant pub("net_functional_test/pub");
+  net::Participant sub("net_functional_test/sub");
+  net::Topic<msg::AircraftState> tp(pub);
+  net::Topic<msg::AircraftState> ts(sub);
+  net::Writer<msg::AircraftState> writer(pub, tp, clock, net::QosProfile::Command);
+  net::Reader<msg::AircraftState> reader(sub, ts, net::QosProfile::Command);
+  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
+  // sequence -> what the sample is; 4 and 2 repeat or go back (stale).
+  struct Step { std::uint64_t sequence; int fault; };  // 0 none, 1 latitude 120 deg, 2 rotor speed -5 rad/s
+  const Step steps[] = {{1, 0}, {2, 0}, {4, 0}, {4, 0}, {2, 0}, {5, 1}, {6, 2}, {7, 0}};
+  std::vector<std::uint64_t> got;
+  unsigned k = 0;
+  for (const Step& st : steps) {
+    msg::AircraftState s;
+    test::fill(s, 3);
+    s.header.sequence_number = st.sequence;
+    s.header.sim_time_ns = 1'000'000LL * static_cast<long long>(st.sequence);
+    s.header.source_id = 77;
+    if (st.fault == 1) s.latitude_deg = 120.0;
+    if (st.fault == 2) s.rotor_speed_radps = -5.0;
+    if (st.fault != 0) {
+      EXPECT_THROW(writer.forward(s), std::invalid_argument);
+      writer.forward(s, net::WriteCheck::Unchecked);
+    } else {
+      writer.forward(s);
+    }
+    ++k;
+    auto until = std::chrono::steady_clock::now() + 5s;
+    while (reader.counters().received + reader.counters().rejected < k && std::chrono::steady_clock::now() < until) {
+      reader.wait(20ms);
+      reader.take([&](const msg::AircraftState& r) { got.push_back(r.header.sequence_number); });
+    }
+  }
+  EXPECT_EQ(got, (std::vector<std::uint64_t>{1, 2, 4, 7}));
+  const auto& c = reader.counters();
+  EXPECT_EQ(c.rejected, 4u);
+  EXPECT_EQ(c.by_reason[static_cast<std::size_t>(net::RejectReason::stale)], 2u);
+  EXPECT_EQ(c.by_reason[static_cast<std::size_t>(net::RejectReason::out_of_range)], 2u);
+  EXPECT_NE(c.last_rejection.find("rotor_speed_radps"), std::string::npos) << c.last_rejection;
+  // The stale ones did not move the gap count back: only 3 is missing.
+  EXPECT_EQ(c.lost, 1u);
+}
+
 TEST_F(NetFunctional, MissingConfigFileIsOneClearError) {
   std::string cmd = std::string("CYCLONEDDS_URI=file:///nonexistent/pilcfd/broken.xml ") + PILCFD_NET_PEER +
                     " participant 2>&1";

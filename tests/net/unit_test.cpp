@@ -6,6 +6,8 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <set>
+#include <cstring>
 
 #include "pilcfd/net/clock.hpp"
 #include "pilcfd/net/domain_config.hpp"
@@ -255,7 +257,8 @@ TEST(Validate, FiniteSamplesPassAndNonFiniteFieldsAreNamed) {
   s.body_rates_radps[1] = std::numeric_limits<double>::infinity();
   auto why = net::validate(s);
   ASSERT_TRUE(why.has_value());
-  EXPECT_NE(why->find("body_rates_radps[1]"), std::string::npos) << *why;
+  EXPECT_NE(why->what.find("body_rates_radps[1]"), std::string::npos) << why->what;
+  EXPECT_EQ(why->reason, net::RejectReason::non_finite);
 }
 
 TEST(Validate, InceptorAxesOutsideTheirRangeAreRefused) {
@@ -264,7 +267,8 @@ TEST(Validate, InceptorAxesOutsideTheirRangeAreRefused) {
   EXPECT_FALSE(net::validate(p).has_value());
   p.collective = 1.5f;
   ASSERT_TRUE(net::validate(p).has_value());
-  EXPECT_NE(net::validate(p)->find("collective"), std::string::npos);
+  EXPECT_NE(net::validate(p)->what.find("collective"), std::string::npos);
+  EXPECT_EQ(net::validate(p)->reason, net::RejectReason::out_of_range);
   test::fill(p, 1);
   p.lateral = std::numeric_limits<float>::quiet_NaN();
   EXPECT_TRUE(net::validate(p).has_value());
@@ -277,7 +281,7 @@ TEST(Validate, BulkPointsAreCheckedOneByOne) {
   EXPECT_FALSE(net::validate(r).has_value());
   b.vectors[7].x = std::numeric_limits<float>::quiet_NaN();
   ASSERT_TRUE(net::validate(r).has_value());
-  EXPECT_NE(net::validate(r)->find("query point 7"), std::string::npos);
+  EXPECT_NE(net::validate(r)->what.find("query point 7"), std::string::npos);
 
   msg::FlowSamples f;
   test::fill(f, 2, b);
@@ -293,6 +297,94 @@ TEST(Validate, UnterminatedStringsAreRefused) {
   EXPECT_FALSE(net::validate(c).has_value());
   std::memset(c.target, 'x', sizeof c.target);
   EXPECT_TRUE(net::validate(c).has_value());
+}
+
+// Each rejection reason, from a crafted sample: the reason a reader counts
+// it under and the field its message names.
+void expect_refused(const std::optional<net::Rejection>& r, net::RejectReason reason, const char* field) {
+  ASSERT_TRUE(r.has_value()) << "accepted; expected a refusal naming " << field;
+  EXPECT_EQ(r->reason, reason) << r->what;
+  EXPECT_NE(r->what.find(field), std::string::npos) << r->what;
+}
+
+TEST(Validate, AircraftStateOutsideItsPhysicalRangesIsRefused) {
+  msg::AircraftState s;
+  auto fresh = [&] { test::fill(s, 7); return &s; };
+  fresh()->latitude_deg = 95.0;
+  expect_refused(net::validate(s), net::RejectReason::out_of_range, "latitude_deg");
+  fresh()->velocity_ned_mps[2] = 2000.0;
+  expect_refused(net::validate(s), net::RejectReason::out_of_range, "velocity_ned_mps[2]");
+  fresh()->quaternion_body_to_ned[0] = 1.0;  // (1, .5, .5, .5): not a rotation
+  expect_refused(net::validate(s), net::RejectReason::out_of_range, "|quaternion_body_to_ned|");
+  fresh()->rotor_speed_radps = -1.0;
+  expect_refused(net::validate(s), net::RejectReason::out_of_range, "rotor_speed_radps");
+  fresh()->altitude_msl_m = std::numeric_limits<double>::quiet_NaN();
+  expect_refused(net::validate(s), net::RejectReason::non_finite, "altitude_msl_m");
+  fresh()->phase = static_cast<pilcfd_msg_FlightPhase>(4);
+  expect_refused(net::validate(s), net::RejectReason::bad_enum, "phase");
+  fresh()->inflow_source = static_cast<pilcfd_msg_InflowSource>(200);
+  expect_refused(net::validate(s), net::RejectReason::bad_enum, "inflow_source");
+  // The edges of the ranges are accepted.
+  fresh()->latitude_deg = -90.0;
+  s.velocity_body_mps[0] = -1000.0;
+  EXPECT_FALSE(net::validate(s).has_value()) << net::validate(s)->what;
+}
+
+TEST(Validate, EnumsOutsideTheirValuesAreRefused) {
+  msg::PilotInput p;
+  test::fill(p, 1);
+  p.mode_request = static_cast<pilcfd_msg_ModeRequest>(pilcfd_msg_MODE_RESET + 1);
+  expect_refused(net::validate(p), net::RejectReason::bad_enum, "mode_request");
+  msg::SimCommand c;
+  test::fill(c, 0);
+  c.kind = static_cast<pilcfd_msg_CommandKind>(pilcfd_msg_CMD_STOP + 1);
+  expect_refused(net::validate(c), net::RejectReason::bad_enum, "kind");
+  test::fill(c, 0);
+  std::memset(c.argument, 'x', sizeof c.argument);
+  expect_refused(net::validate(c), net::RejectReason::bad_string, "argument");
+  test::Bulk b;
+  msg::FlowSamples f;
+  test::fill(f, 2, b);
+  f.status = static_cast<pilcfd_msg_FlowStatus>(3);
+  expect_refused(net::validate(f), net::RejectReason::bad_enum, "status");
+}
+
+TEST(Validate, BulkCountsThatCannotBeRightAreRefused) {
+  test::Bulk b;
+  msg::RotorSources r;
+  test::fill(r, 2, b, 100, 10);
+  r.source_floats._length -= 1;  // not whole source points
+  expect_refused(net::validate(r), net::RejectReason::bad_count, "six per source point");
+  test::fill(r, 2, b, 100, 10);
+  // Counts are checked before any point is read: no storage behind them needed.
+  r.source_floats._length = 6 * (net::k_max_source_points + 1);
+  expect_refused(net::validate(r), net::RejectReason::bad_count, "above the maximum");
+  test::fill(r, 2, b, 100, 10);
+  r.queries_cfd_m._length = net::k_max_query_points + 1;
+  expect_refused(net::validate(r), net::RejectReason::bad_count, "queries_cfd_m");
+  msg::FlowSamples f;
+  test::fill(f, 2, b);
+  f.velocity_cfd_mps._length = net::k_max_query_points + 1;
+  expect_refused(net::validate(f), net::RejectReason::bad_count, "velocity_cfd_mps");
+}
+
+TEST(Validate, ReasonNamesAreDistinct) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < net::k_reject_reasons; ++i)
+    names.insert(net::reject_reason_name(static_cast<net::RejectReason>(i)));
+  EXPECT_EQ(names.size(), net::k_reject_reasons);
+  EXPECT_EQ(names.count("unknown"), 0u);
+}
+
+TEST(Header, SampleFreshnessRefusesOldSequencesPerWriterAndInstance) {
+  net::SampleFreshness f;
+  EXPECT_FALSE(f.stale(1, 10, 5));
+  EXPECT_EQ(f.stale(1, 10, 5), std::optional<std::uint64_t>(5));  // duplicate
+  EXPECT_EQ(f.stale(1, 10, 3), std::optional<std::uint64_t>(5));  // backwards
+  EXPECT_FALSE(f.stale(1, 11, 3));  // another instance of the same writer
+  EXPECT_FALSE(f.stale(2, 10, 1));  // a new writer (a restarted process)
+  EXPECT_FALSE(f.stale(1, 10, 9));  // a gap is not stale
+  EXPECT_EQ(f.stale(1, 10, 6), std::optional<std::uint64_t>(9));
 }
 
 TEST(DomainConfig, UnsetUriUsesTheEmbeddedLoopbackConfiguration) {

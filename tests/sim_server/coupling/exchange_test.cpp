@@ -94,7 +94,18 @@ TEST(RotorCoupling, TakesOnlyTheReplyToAnOutstandingRequestAtItsTime) {
   EXPECT_NE(why.find("carries 100 velocities"), std::string::npos) << why;
   // CFD failed the step.
   EXPECT_FALSE(f.c.receive(1, 0.02, RotorCoupling::ReplyStatus::failed, f.downwash(12.0), &why));
-  EXPECT_EQ(f.c.figures().rejected, 4u);
+  // A reply the message layer refused.
+  f.c.refuse_unseen("FlowSamples failed validation", 0.02);
+  EXPECT_EQ(f.c.figures().rejected, 5u);
+  // Each counted under its reason.
+  const auto& by = f.c.figures().rejected_by;
+  auto n = [&](ReplyRefusal k) { return by[static_cast<std::size_t>(k)]; };
+  EXPECT_EQ(n(ReplyRefusal::unasked), 1u);
+  EXPECT_EQ(n(ReplyRefusal::stale), 1u);
+  EXPECT_EQ(n(ReplyRefusal::count), 1u);
+  EXPECT_EQ(n(ReplyRefusal::failed), 1u);
+  EXPECT_EQ(n(ReplyRefusal::layer), 1u);
+  EXPECT_EQ(n(ReplyRefusal::values), 0u);
   // While refused, the rotor stays on its own inflow.
   EXPECT_EQ(f.c.inflow_for(0.02, false), nullptr);
   // The right one.

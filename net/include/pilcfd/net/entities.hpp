@@ -6,7 +6,9 @@
 // - Writers stamp the header and refuse a sample that fails validation.
 // - Readers take with loans and always return them (also when the callback
 //   throws); a sample that fails validation is dropped and counted, never
-//   handed on; sequence gaps are counted as losses; a writer on the same topic
+//   handed on, nor is one older than what was already taken from its writer
+//   (SampleFreshness); rejections are counted by reason; sequence gaps are
+//   counted as losses; a writer on the same topic
 //   name with another type is detected from discovery and counted.
 // - No listeners: the owning loop waits on a WaitSet (creating entities from
 //   a listener callback deadlocks Cyclone).
@@ -14,6 +16,7 @@
 #include <dds/dds.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <set>
@@ -128,7 +131,7 @@ class Writer {
   static void refuse_invalid(const T& sample, WriteCheck mode) {
     if (mode == WriteCheck::Validate) {
       if (auto why = validate(sample)) {
-        throw std::invalid_argument(std::string("refusing to write ") + TopicTraits<T>::name + ": " + *why);
+        throw std::invalid_argument(std::string("refusing to write ") + TopicTraits<T>::name + ": " + why->what);
       }
     }
   }
@@ -142,10 +145,17 @@ class Writer {
   std::uint64_t m_written = 0;
 };
 
+// Rejected samples by reason (indexed by RejectReason).
+using RejectionCounts = std::array<std::uint64_t, k_reject_reasons>;
+inline void add_rejections(RejectionCounts& sum, const RejectionCounts& more) {
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += more[i];
+}
+
 // What a reader knows about the samples it did not hand on.
 struct ReaderCounters {
   std::uint64_t received = 0;        // valid samples handed to callbacks
-  std::uint64_t rejected = 0;        // failed validation
+  std::uint64_t rejected = 0;        // failed validation or stale (the sum of by_reason)
+  RejectionCounts by_reason{};       // the same, by reason
   std::uint64_t lost = 0;            // sequence gaps
   std::uint64_t type_mismatches = 0; // writers on this topic name with another type
   std::string last_rejection;        // reason of the last rejected sample
@@ -172,9 +182,10 @@ class ReaderBase {
   void create(dds_entity_t participant, dds_entity_t topic, QosProfile profile);
   // Checks discovery for writers of our topic name with another type.
   void poll_type_mismatches();
-  void count_rejection(const std::string& why) {
+  void count_rejection(const Rejection& why) {
     ++m_counters.rejected;
-    m_counters.last_rejection = why;
+    ++m_counters.by_reason[static_cast<std::size_t>(why.reason)];
+    m_counters.last_rejection = why.what;
   }
 
   std::string m_topic_name;
@@ -186,6 +197,7 @@ class ReaderBase {
   std::set<std::string> m_mismatched_writers;
   ReaderCounters m_counters;
   SequenceTracker m_sequences;
+  SampleFreshness m_freshness;
 };
 
 template <class T>
@@ -228,6 +240,14 @@ class Reader : public ReaderBase {
           continue;  // instance state change (writer gone), not data
         }
         const T& sample = *static_cast<const T*>(buf[i]);
+        // A stale sample is refused before it can move the gap count back.
+        if (auto newest = m_freshness.stale(info[i].publication_handle, info[i].instance_handle,
+                                            sample.header.sequence_number)) {
+          count_rejection({RejectReason::stale, "sequence " + std::to_string(sample.header.sequence_number) +
+                                                    " is not newer than " + std::to_string(*newest) +
+                                                    ", already taken from this writer"});
+          continue;
+        }
         // A rejected sample did arrive: its sequence number counts.
         m_counters.lost += m_sequences.observe(sample.header.source_id, sample.header.sequence_number);
         if (auto why = validate(sample)) {

@@ -3,7 +3,10 @@
 // time of its data, the source's wall time and the source id.
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string_view>
+#include <utility>
 
 #include "header.h"
 #include "pilcfd/net/clock.hpp"
@@ -45,6 +48,22 @@ class SequenceTracker {
   Entry m_entries[16]{};
   std::size_t m_count = 0;
   std::uint64_t m_lost = 0;
+};
+
+// Refuses a sample older than one already taken from the same writer and
+// instance: a sequence number at or below the newest seen (a replayed,
+// duplicated or reordered sample). Keyed by the writer's publication handle
+// and the instance handle, so a restarted process (a new writer, sequences
+// from 1 again) and the instances of one writer (SimCommand's targets, taken
+// instance by instance) each start fresh.
+class SampleFreshness {
+ public:
+  // nullopt for a sample newer than any taken from (writer, instance), which
+  // it then remembers; otherwise the newest sequence already taken.
+  std::optional<std::uint64_t> stale(std::uint64_t writer, std::uint64_t instance, std::uint64_t sequence);
+
+ private:
+  std::map<std::pair<std::uint64_t, std::uint64_t>, std::uint64_t> m_newest;
 };
 
 }  // namespace pilcfd::net

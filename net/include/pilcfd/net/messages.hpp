@@ -60,14 +60,42 @@ namespace pilcfd::net {
 template <class T>
 struct TopicTraits;
 
-// Validation returns nullopt for an acceptable sample, or the reason it is
-// refused (a field that must be finite is not, a value out of its range).
-std::optional<std::string> validate(const msg::PilotInput& s);
-std::optional<std::string> validate(const msg::AircraftState& s);
-std::optional<std::string> validate(const msg::RotorSources& s);
-std::optional<std::string> validate(const msg::FlowSamples& s);
-std::optional<std::string> validate(const msg::Telemetry& s);
-std::optional<std::string> validate(const msg::SimCommand& s);
+// Why a sample is refused, the kinds a reader counts separately
+// (docs/net.md, "What each subscriber rejects").
+enum class RejectReason : std::uint8_t {
+  non_finite,    // a field that must be finite is NaN or infinite
+  out_of_range,  // a value outside its physical or documented range
+  bad_enum,      // an enum outside its values
+  bad_count,     // a sequence length that is not whole points or above the maximum
+  bad_string,    // a bounded string without its terminator
+  stale,         // older than what was already taken from the same writer
+  unasked,       // answers an exchange that was not asked for (context checks)
+};
+inline constexpr std::size_t k_reject_reasons = 7;
+// "non_finite", "out_of_range", ...: the suffix of the rejected_<reason> counters.
+const char* reject_reason_name(RejectReason r);
+
+struct Rejection {
+  RejectReason reason;
+  std::string what;  // the field and its value, for logs
+};
+
+// Largest bulk sequences a RotorSources may carry (the exchange's own
+// limits, cfd_cluster/exchange: about 200 times the design size).
+inline constexpr std::uint32_t k_max_source_points = 2'000'000;
+inline constexpr std::uint32_t k_max_query_points = 200'000;
+
+// Validation returns nullopt for an acceptable sample, or why it is refused
+// (a field that must be finite is not, a value out of its range, an enum
+// outside its values, a count that cannot be right, an unterminated string).
+// Checks that need only the sample; a Reader adds the writer-order check
+// (SampleFreshness) and the nodes their context checks.
+std::optional<Rejection> validate(const msg::PilotInput& s);
+std::optional<Rejection> validate(const msg::AircraftState& s);
+std::optional<Rejection> validate(const msg::RotorSources& s);
+std::optional<Rejection> validate(const msg::FlowSamples& s);
+std::optional<Rejection> validate(const msg::Telemetry& s);
+std::optional<Rejection> validate(const msg::SimCommand& s);
 
 #define PILCFD_TOPIC(Type, Name, Profile)                                                  \
   template <>                                                                              \

@@ -26,6 +26,12 @@ class TelemetryPublisher {
   // Sets a named counter (cumulative since start; at most 32 are sent).
   void set_counter(const std::string& name, std::uint64_t value) { m_counters[name] = value; }
   void set_rejected(std::uint64_t n) { m_rejected = n; }
+  // Sets the counters <prefix><reason> (reject_reason_name: rejected_stale,
+  // ...) of the reasons seen so far; a reason never seen sends no counter.
+  void set_rejections(const RejectionCounts& by_reason, const std::string& prefix = "rejected_") {
+    for (std::size_t i = 0; i < by_reason.size(); ++i)
+      if (by_reason[i] > 0) m_counters[prefix + reject_reason_name(static_cast<RejectReason>(i))] = by_reason[i];
+  }
   void observe_queue_depth(std::uint32_t depth) { m_queue_depth = std::max(m_queue_depth, depth); }
   void set_status(std::string text) { m_status = std::move(text); }
 
