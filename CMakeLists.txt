@@ -23,6 +23,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PilcfdDependencies)
 include(PilcfdWarnings)
 include(PilcfdLayering)
+include(PilcfdFuzz)
 
 add_subdirectory(common)
 if(PILCFD_ENABLE_NET)

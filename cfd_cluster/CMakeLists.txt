@@ -108,3 +108,4 @@ if(PILCFD_ENABLE_NET)
   target_compile_definitions(pilcfd-coupling-bench PRIVATE PILCFD_MPIEXEC="${MPIEXEC_EXECUTABLE}"
     PILCFD_SOLVER_EXE="$<TARGET_FILE:pilcfd-cfd-solver>" PILCFD_BRIDGE_EXE="$<TARGET_FILE:pilcfd-cfd-bridge>")
 endif()
+add_subdirectory(fuzz)

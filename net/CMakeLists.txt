@@ -32,3 +32,4 @@ target_link_libraries(pilcfd_udp PUBLIC pilcfd::timing Boost::headers Threads::T
 target_compile_definitions(pilcfd_udp PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
 add_subdirectory(bench)
+add_subdirectory(fuzz)

@@ -1,14 +1,10 @@
-# The decoder fuzz target needs clang's libFuzzer; it is built only when the
-# compiler is clang (configure a separate build with CC=clang CXX=clang++
-# -DPILCFD_FUZZ=ON; docs/cockpit.md). CI runs the same checks on bounded
-# random input in tests/cockpit_bridge.
-option(PILCFD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
-if(PILCFD_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "PILCFD_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
-  endif()
-  add_executable(pilcfd_decoders_fuzz decoders_fuzz.cpp)
-  target_link_libraries(pilcfd_decoders_fuzz PRIVATE pilcfd::cockpit pilcfd_warnings)
-  target_compile_options(pilcfd_decoders_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(pilcfd_decoders_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()
+# Fuzz targets of the cockpit bridge (cmake/PilcfdFuzz.cmake, docs/cockpit.md):
+#   pilcfd_decoders_fuzz  every image-generator / inceptor packet decoder
+#                         (FlightGear native controls and FDM, X-Plane VEHX,
+#                         the rotor line) on one datagram, invariants checked
+#   pilcfd_mapping_fuzz   the mapping TOML reader and writer
+# Seeds: seeds/decoders from make_seeds.py, seeds/mapping the mappings in data/cockpit.
+pilcfd_add_fuzz_target(NAME pilcfd_decoders_fuzz SOURCES decoders_fuzz.cpp LIBS pilcfd::cockpit
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/decoders MUTATIONS 20000)
+pilcfd_add_fuzz_target(NAME pilcfd_mapping_fuzz SOURCES mapping_fuzz.cpp LIBS pilcfd::cockpit
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/mapping MUTATIONS 3000)
