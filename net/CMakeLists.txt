@@ -33,3 +33,4 @@ target_compile_definitions(pilcfd_udp PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
 add_subdirectory(bench)
 add_subdirectory(fastdds)
+add_subdirectory(fuzz)
