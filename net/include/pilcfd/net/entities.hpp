@@ -242,16 +242,16 @@ class Reader : public ReaderBase {
           continue;  // instance state change (writer gone), not data
         }
         const T& sample = *static_cast<const T*>(buf[i]);
+        const msg::Header h = header_of(sample);
         // A stale sample is refused before it can move the gap count back.
         if (auto newest = m_freshness.stale(info[i].publication_handle, info[i].instance_handle,
-                                            sample.header.sequence_number)) {
-          count_rejection({RejectReason::stale, "sequence " + std::to_string(sample.header.sequence_number) +
+                                            h.sequence_number)) {
+          count_rejection({RejectReason::stale, "sequence " + std::to_string(h.sequence_number) +
                                                     " is not newer than " + std::to_string(*newest) +
                                                     ", already taken from this writer"});
           continue;
         }
         // A rejected sample did arrive: its sequence number counts.
-        const msg::Header h = header_of(sample);
         m_counters.lost += m_sequences.observe(h.source_id, h.sequence_number);
         if (auto why = validate(sample)) {
           count_rejection(*why);
