@@ -13,6 +13,7 @@
 
 #include "coupling/airwake_inflow.hpp"
 #include "coupling/rotor_coupling.hpp"
+#include "fault_log.hpp"
 #include "fdm/core/frames.hpp"
 #include "flight_run.hpp"
 #include "pilcfd/common/flat_earth.hpp"
@@ -193,22 +194,25 @@ class AirwakeSide final : public InflowPart {
 class CoupledSide final : public InflowPart {
  public:
   CoupledSide(const scenario::Scenario& sc, scenario::FlightRun& run, SimLinks& links, net::Clock& wall,
-              const Pace& pace, const FlyOptions& opt)
+              const Pace& pace, const FlyOptions& opt, scenario::FaultLog& faults)
       : m_sc(sc),
         m_run(run),
         m_links(links),
         m_wall(wall),
         m_pace(pace),
         m_opt(opt),
+        m_faults(faults),
         m_coupling(sc.coupling, sc.cfd_wind_ned_mps, run.aircraft(), run.model().main_rotor(), run.dt_s()),
         m_link(links.participant(), wall) {
     m_run.set_want_segments(true);
     m_coupling.prefill(m_run.model(), m_run.state(), m_run.inputs());
     std::cerr << "pilcfd-sim: " << sc.name << ": waiting for the CFD bridge (up to " << opt.cfd_startup_timeout_s
               << " s)\n";
+    const net::Nanoseconds waiting_since = m_wall.now();
     if (!m_link.wait_for_bridge(std::chrono::duration_cast<std::chrono::nanoseconds>(
             std::chrono::duration<double>(opt.cfd_startup_timeout_s)))) {
-      lose("no CFD bridge matched RotorSources / FlowSamples within " + std::to_string(opt.cfd_startup_timeout_s) + " s");
+      lose("no CFD bridge matched RotorSources / FlowSamples within " + std::to_string(opt.cfd_startup_timeout_s) + " s",
+           waiting_since);
     }
   }
 
@@ -237,6 +241,7 @@ class CoupledSide final : public InflowPart {
     }
     m_run.set_flow_field(m_coupling.inflow_for(t, silent));
     m_staleness_s = m_coupling.on_cfd() ? m_coupling.staleness_s(t) : 0.0;
+    record_switch();
     report_events();
   }
 
@@ -309,16 +314,45 @@ class CoupledSide final : public InflowPart {
   }
 
  private:
-  void lose(const std::string& why) {
+  // `since`: the wall-clock time the silence began (the last reply, or the
+  // start of the wait for the first).
+  void lose(const std::string& why, net::Nanoseconds since) {
     if (m_lost) return;
     m_lost = true;
+    m_faults.add({"bridge_lost", m_last_reply_t_s, seconds_since(since), "own_inflow"});
     std::cerr << "pilcfd-sim: " << m_sc.name << ": CFD lost: " << why << "; flying on the flight model's own inflow\n";
     m_links.telemetry().set_status("CFD lost: " + why);
   }
 
   void note_replies(const std::vector<std::uint64_t>& answered) {
-    if (!answered.empty()) m_last_reply_wall = m_wall.now();
+    if (!answered.empty()) {
+      m_last_reply_wall = m_wall.now();
+      m_last_reply_t_s = m_run.time_s();
+    }
     m_replies_seen += answered.size();
+  }
+
+  double seconds_since(net::Nanoseconds since) const {
+    return std::chrono::duration<double>(m_wall.now() - since).count();
+  }
+
+  // The fault records of the rotor's switches once it has flown on the CFD:
+  // leaving it (other than by losing the CFD, which lose() records) begins
+  // an outage, dated from the last reply; coming back ends it.
+  void record_switch() {
+    const bool on = m_coupling.on_cfd();
+    if (m_was_on_cfd && !on && !m_lost) {
+      m_outage_kind = m_coupling.refused_a_failed_step() ? "cfd_failed"
+                      : m_coupling.refused_since()       ? "cfd_reply_refused"
+                                                         : "cfd_link_stale";
+      m_outage_t_s = m_last_reply_t_s;
+      m_outage_since = m_last_reply_wall;
+      m_faults.add({m_outage_kind, m_outage_t_s, seconds_since(m_outage_since), "own_inflow"});
+    } else if (!m_was_on_cfd && on && !m_outage_kind.empty()) {
+      m_faults.add({m_outage_kind, m_outage_t_s, seconds_since(m_outage_since), "resumed_coupling"});
+      m_outage_kind.clear();
+    }
+    m_was_on_cfd = on;
   }
 
   // Lockstep / scaled: sleeps until the reply to `seq` came (taken or
@@ -328,13 +362,15 @@ class CoupledSide final : public InflowPart {
   // request; sequences count from 1 (the writer's own numbering).
   void wait_reply(std::uint64_t seq, double t_s) {
     const double timeout_s = m_last_reply_wall.count() != 0 ? m_sc.coupling.cfd_timeout_s : m_opt.cfd_startup_timeout_s;
+    const net::Nanoseconds deadline_start = m_wall.now();
     const net::Deadline deadline(m_wall, std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(timeout_s)));
     for (;;) {
       if (m_replies_seen >= seq) return;
       note_replies(m_link.take(m_coupling, t_s, seq - m_replies_seen));
       if (m_replies_seen >= seq || process::stop_requested()) return;
       if (deadline.expired()) {
-        lose("no reply to RotorSources " + std::to_string(seq) + " within " + std::to_string(timeout_s) + " s");
+        lose("no reply to RotorSources " + std::to_string(seq) + " within " + std::to_string(timeout_s) + " s",
+             m_last_reply_wall.count() != 0 ? m_last_reply_wall : deadline_start);
         return;
       }
       m_link.wait(std::min<net::Nanoseconds>(deadline.remaining(), 50ms));
@@ -359,6 +395,7 @@ class CoupledSide final : public InflowPart {
   net::Clock& m_wall;
   Pace m_pace;
   FlyOptions m_opt;
+  scenario::FaultLog& m_faults;
   coupling::RotorCoupling m_coupling;
   CfdLink m_link;
   std::uint64_t m_prev_seq = 0;
@@ -366,6 +403,11 @@ class CoupledSide final : public InflowPart {
   bool m_lost = false;
   net::Nanoseconds m_first_sent_wall{0};
   net::Nanoseconds m_last_reply_wall{0};
+  double m_last_reply_t_s = 0.0;  // the sim time the newest reply came at
+  bool m_was_on_cfd = false;
+  std::string m_outage_kind;  // "" unless the rotor left the CFD and has not come back
+  double m_outage_t_s = 0.0;
+  net::Nanoseconds m_outage_since{0};
   double m_staleness_s = 0.0;
   std::size_t m_events_reported = 0;
   std::uint64_t m_free_steps = 0, m_free_steps_on_cfd = 0;
@@ -386,6 +428,40 @@ void print_summary(const scenario::Scenario& sc, const nlohmann::json& summary, 
               << c["limit"].get<double>() << ") " << (c["passed"].get<bool>() ? "pass" : "FAIL") << "\n";
   }
 }
+
+// The pilot's inceptor as a fault: once a PilotInput has been flown, a step
+// without a fresh one begins an outage (dated from the last input's
+// arrival), and the next fresh one ends it. Piloted, the controller holds
+// meanwhile (FlightController: attitude, height and heading hold);
+// under the autopilot the inputs are not flown at all.
+class PilotWatch {
+ public:
+  explicit PilotWatch(bool piloted) : m_piloted(piloted) {}
+  void observe(bool fresh, double t_s, net::Nanoseconds received_at, net::Nanoseconds now, scenario::FaultLog& faults) {
+    if (fresh) {
+      if (m_out) {
+        faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since), "pilot_resumed"});
+        m_out = false;
+      }
+      m_heard = true;
+      m_last_t_s = t_s;
+      m_last_received = received_at;
+    } else if (m_heard && !m_out) {
+      m_out = true;
+      m_out_t_s = m_last_t_s;
+      m_out_since = m_last_received;
+      faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since),
+                  m_piloted ? "inceptor_hold" : "autopilot_unaffected"});
+    }
+  }
+
+ private:
+  static double seconds(net::Nanoseconds d) { return std::chrono::duration<double>(d).count(); }
+  bool m_piloted;
+  bool m_heard = false, m_out = false;
+  double m_last_t_s = 0.0, m_out_t_s = 0.0;
+  net::Nanoseconds m_last_received{0}, m_out_since{0};
+};
 
 }  // namespace
 
@@ -408,8 +484,10 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   net::SteadyClock wall;
   SimLinks links(wall);
   Pacer pacer(wall, pace, run.dt_s());
+  scenario::FaultLog faults;  // summary.json `faults`
+  PilotWatch pilot_watch(sc.controller == scenario::ControllerMode::piloted);
   if (sc.coupling.mode == scenario::CouplingMode::full) {
-    inflow = std::make_unique<CoupledSide>(sc, run, links, wall, pace, opt);
+    inflow = std::make_unique<CoupledSide>(sc, run, links, wall, pace, opt, faults);
   }
   // From here on every end of the run goes through `out` (finish or fail).
   // The run folder, checked before anything was flown (run_command.cpp),
@@ -442,6 +520,7 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
     j.update(scenario::ship_figures_json(run, *out.figures()));
     if (inflow) inflow->add_to_summary(j);
     deck.add_to_summary(j);
+    j["faults"] = faults.to_json();
     j["process_cpu_s"] = {{"pilcfd-sim", process::cpu_seconds()}};
     return j;
   };
@@ -483,6 +562,7 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
       std::optional<scenario::PilotAxes> axes;
       const double age_s = std::chrono::duration<double>(wall.now() - pilot.received_at).count();
       if (pilot.axes && !pilot.lost_flag && age_s <= opt.pilot_timeout_s) axes = pilot.axes;
+      pilot_watch.observe(axes.has_value(), run.time_s(), pilot.received_at, wall.now(), faults);
       // 5 flight
       const auto t0 = wall.now();
       scenario::StepRecord r = run.step(axes);

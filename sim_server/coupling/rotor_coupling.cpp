@@ -148,6 +148,7 @@ bool RotorCoupling::receive(std::uint64_t answers_sequence, double cfd_time_s, R
   if (!reason.empty()) {
     if (why != nullptr) *why = reason;
     refuse_unseen(reason, t_now);
+    m_refused_failed = status == ReplyStatus::failed && it != m_outstanding.end();
     return false;
   }
   for (const Vec3& v : velocity_cfd_mps) m_fig.max_speed_mps = std::max(m_fig.max_speed_mps, v.norm());
@@ -156,6 +157,7 @@ bool RotorCoupling::receive(std::uint64_t answers_sequence, double cfd_time_s, R
   m_last_accepted_seq = answers_sequence;
   m_outstanding.erase(m_outstanding.begin(), std::next(it));  // older requests will not be used any more
   m_refused_since = false;
+  m_refused_failed = false;
   ++m_fig.answered;
   return true;
 }

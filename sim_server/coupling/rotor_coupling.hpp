@@ -100,6 +100,10 @@ class RotorCoupling {
   // Sim time minus the CFD time of the flow the rotor is (or would be) on; 0 before any.
   double staleness_s(double t_s) const;
   bool on_cfd() const { return m_on_cfd; }
+  // Since the last accepted reply: a reply was refused / the refused one
+  // said the CFD failed its step (the flight node's fault records).
+  bool refused_since() const { return m_refused_since; }
+  bool refused_a_failed_step() const { return m_refused_failed; }
   // True when the reply to the newest request has been accepted.
   bool newest_answered() const { return m_last_accepted_seq != 0 && m_last_accepted_seq == m_last_sent_seq; }
   std::uint64_t last_sent_sequence() const { return m_last_sent_seq; }
@@ -132,6 +136,7 @@ class RotorCoupling {
   std::uint64_t m_last_accepted_seq = 0;
   std::optional<double> m_flow_cfd_time_s;  // CFD time of the accepted flow
   bool m_refused_since = false;
+  bool m_refused_failed = false;
   bool m_on_cfd = false;
   double m_downwash_mps = 0.0;
   CouplingFigures m_fig;

@@ -140,9 +140,16 @@ void Child::signal_group(int sig) const {
   if (m_pid > 0 && !m_ended) kill(-m_pid, sig);
 }
 
-std::vector<pid_t> Child::stopped_members() const {
+void Child::signal_group_left(int sig) const {
+  if (m_pid > 0) kill(-m_pid, sig);
+}
+
+namespace {
+
+// The members of process group `pgrp` in the state `keep` accepts, from /proc.
+template <class Keep>
+std::vector<pid_t> group_members(pid_t pgrp, Keep keep) {
   std::vector<pid_t> out;
-  if (m_ended || m_pid <= 0) return out;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
     const std::string name = e.path().filename().string();
@@ -154,11 +161,23 @@ std::vector<pid_t> Child::stopped_members() const {
     const auto close_paren = stat.rfind(')');
     if (close_paren == std::string::npos) continue;
     char state = 0;
-    long ppid = 0, pgrp = 0;
-    if (std::sscanf(stat.c_str() + close_paren + 1, " %c %ld %ld", &state, &ppid, &pgrp) != 3) continue;
-    if (pgrp == m_pid && (state == 'T' || state == 't')) out.push_back(static_cast<pid_t>(std::stol(name)));
+    long ppid = 0, group = 0;
+    if (std::sscanf(stat.c_str() + close_paren + 1, " %c %ld %ld", &state, &ppid, &group) != 3) continue;
+    if (group == pgrp && keep(state)) out.push_back(static_cast<pid_t>(std::stol(name)));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<pid_t> Child::stopped_members() const {
+  if (m_ended || m_pid <= 0) return {};
+  return group_members(m_pid, [](char state) { return state == 'T' || state == 't'; });
+}
+
+// A zombie is no member left: it runs nothing (its reaper may be slow).
+bool Child::group_left() const {
+  return m_pid > 0 && !group_members(m_pid, [](char state) { return state != 'Z' && state != 'X'; }).empty();
 }
 
 void pump_all(std::vector<Child*> children, std::chrono::milliseconds timeout) {

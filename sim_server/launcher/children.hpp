@@ -57,6 +57,10 @@ class Child {
   double cpu_s() const { return m_cpu_s; }
   // Sends `sig` to the child's process group.
   void signal_group(int sig) const;
+  // The members of its process group left once the child itself has ended
+  // (mpirun's ranks, when it was killed): whether any is, and `sig` to them.
+  bool group_left() const;
+  void signal_group_left(int sig) const;
   // The members of the child's process group that are stopped (state T or
   // t in /proc: SIGSTOP, a debugger); empty once ended.
   std::vector<pid_t> stopped_members() const;

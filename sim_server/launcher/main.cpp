@@ -27,8 +27,11 @@
 //   3 the flight model (pilcfd-sim run) into sim/, a folder of its own that
 //     is new and empty when it starts (pilcfd-sim refuses any other);
 //   4 waiting for the flight to end or for a stop signal; a CFD side that
-//     fails while the sim runs stops the run at once; every child is stopped
-//     and reaped in every case, also when one of them dies or is stalled;
+//     fails while the sim flies has what is left of it stopped, and the
+//     flight goes on on its own inflow to its end (exit status 6; before
+//     the flight began, it stops the run at once); every
+//     child is stopped and reaped in every case, also when one of them dies
+//     or is stalled;
 //   5 the sim's outputs moved up from sim/ into the run folder, and last
 //     the run folder's summary.json: the sim's, with every process's CPU
 //     seconds and the CFD's figures merged in, and `passed` true only when
@@ -58,6 +61,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -285,42 +289,130 @@ std::unique_ptr<Child> start_sim(const fs::path& scenario_file, const fs::path& 
   return std::make_unique<Child>("sim", cmd, dir / "sim.log", std::string("  [sim] "));
 }
 
+// A CFD side that failed while the sim flew, as the launcher saw it.
+struct CfdFailure {
+  std::string why;             // "" : none
+  bool before_flight = false;  // the sim had flown no step yet: the run was stopped
+  json fault;                  // mid-flight: its summary.json `faults` record (output/fault_log.hpp's fields)
+};
+
+// What died, from mpirun's report in the CFD's log ("mpirun noticed that
+// process rank N with PID ... exited on signal 9"): rank 0 is the bridge
+// (the first app context of the MPMD line), the others are solver ranks;
+// anything else (a --cfd-command, a start that failed) is "cfd_failed".
+std::string cfd_fault_kind(const fs::path& log) {
+  std::ifstream in(log);
+  const std::regex noticed(R"(noticed that process rank ([0-9]+) )");
+  std::smatch m;
+  for (std::string l; std::getline(in, l);) {
+    if (std::regex_search(l, m, noticed)) return std::stoi(m[1].str()) == 0 ? "bridge_died" : "solver_rank_died";
+  }
+  return "cfd_failed";
+}
+
+// The sim time of the newest whole row of the sim's live time history (its
+// first column), which it flushes at least once a wall-clock second: null
+// when there is none yet.
+json newest_sim_time(const fs::path& partial) {
+  std::ifstream in(partial, std::ios::binary);
+  if (!in) return nullptr;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 65536);
+  in.seekg(from);
+  std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto end = tail.rfind('\n');
+  if (end == std::string::npos) return nullptr;
+  const auto begin = tail.rfind('\n', end == 0 ? 0 : end - 1);
+  const std::string row = tail.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1));
+  try {
+    std::size_t used = 0;
+    const double t = std::stod(row, &used);
+    return used > 0 ? json(t) : json(nullptr);
+  } catch (const std::exception&) {
+    return nullptr;  // the header: no row yet
+  }
+}
+
 // Step 4 of a run: waits for the flight to end. A stop signal is acted on
-// as stopping.hpp says; a CFD side that fails (ends with a status other than
-// 0) while the sim runs stops the run at once (the flight is no longer the
-// coupled run it was meant to be). Once the sim has ended, the CFD bridge ends on the sim's CMD_STOP,
-// the monitor on PHASE_ENDED; whoever is left after the grace period is
-// stopped: SIGTERM, then SIGKILL. Returns what ended the CFD early ("" if
-// nothing did).
-std::string wait_for_the_flight(Child& sim, Child* cfd, Child* monitor, Stopping& stop, StallWatch& stalls) {
+// as stopping.hpp says. A CFD side that fails (ends with a status other
+// than 0) before the flight began (e.g. a --cfd-command that is not there)
+// stops the run at once, instead of the sim waiting up to 120 s for a
+// bridge that is gone and then flying uncoupled. One that fails while the
+// sim flies is reported on stderr and what is left of it
+// (mpirun's process group: ranks that outlived it) gets SIGTERM, and
+// SIGKILL k_kill_grace_s later; the flight goes on on the flight model's
+// own inflow (the sim sees no replies: docs/coupling.md "Faults") to its
+// scenario end. Once the sim has ended, the CFD bridge ends on the sim's
+// CMD_STOP, the monitor on PHASE_ENDED; whoever is left after the grace
+// period is stopped: SIGTERM, then SIGKILL. Returns the CFD's failure (an
+// empty `why` if there was none).
+CfdFailure wait_for_the_flight(Child& sim, Child* cfd, Child* monitor, Stopping& stop, StallWatch& stalls,
+                               const fs::path& cfd_log, const fs::path& sim_partial) {
   const std::vector<Child*> all = {cfd, &sim, monitor};
-  std::string cfd_early;
+  CfdFailure failure;
   std::optional<std::chrono::steady_clock::time_point> stop_at;
+  bool cfd_stopping = false;  // what is left of the CFD is being stopped, since cfd_noticed
+  std::chrono::steady_clock::time_point cfd_noticed{};
+  bool cfd_killed = false;
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   for (;;) {
     pump_all(all, 200ms);
     stop.poll();
     stalls.poll();
     // A CFD side that ends with status 0 ended on the sim's CMD_STOP, which
     // the sim sends before it writes its summary and plots: not a failure.
-    if (cfd != nullptr && cfd->ended() && cfd->status() != 0 && !sim.ended() && cfd_early.empty()) {
-      const double after_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - cfd->started()).count();
+    if (cfd != nullptr && cfd->ended() && cfd->status() != 0 && !sim.ended() && failure.why.empty()) {
+      cfd_noticed = std::chrono::steady_clock::now();
+      cfd_stopping = true;
       std::ostringstream why;
-      why << "the CFD side ended (" << cfd->status_text() << ") " << std::fixed << std::setprecision(1) << after_s
-          << " s after it started, while the sim ran (see cfd/cfd.log)";
-      cfd_early = why.str();
-      stop.order(cfd_early);
+      why << "the CFD side ended (" << cfd->status_text() << ") " << std::fixed << std::setprecision(1)
+          << since(cfd->started()) << " s after it started, while the sim flew (see cfd/cfd.log)";
+      failure.why = why.str();
+      const json t_s = newest_sim_time(sim_partial);
+      if (t_s.is_null()) {
+        // Before the flight began (the sim waits up to 120 s for its bridge):
+        // a flight that was never coupled would pass for the coupled run.
+        failure.before_flight = true;
+        failure.why += ", before the flight began";
+        stop.order(failure.why);
+        continue;
+      }
+      failure.fault = {{"kind", cfd_fault_kind(cfd_log)},
+                       {"t_s", t_s},
+                       {"detected_after_s", nullptr},
+                       {"action", "cluster_stopped"}};
+      std::cerr << "pilcfd: " << failure.why << " [" << failure.fault["kind"].get<std::string>()
+                << "]: stopping what is left of the CFD (SIGTERM now, SIGKILL after " << k_kill_grace_s
+                << " s); the flight goes on on its own inflow to its end\n";
+      cfd->signal_group_left(SIGTERM);
+      cfd->signal_group_left(SIGCONT);
+    }
+    if (cfd_stopping) {
+      if (!cfd->group_left()) {
+        failure.fault["detected_after_s"] = since(cfd_noticed);
+        std::cerr << "pilcfd: the CFD cluster is stopped (" << std::fixed << std::setprecision(2) << since(cfd_noticed)
+                  << " s after its failure was seen)" << (cfd_killed ? ", a process killed after its grace" : "")
+                  << "\n";
+        cfd_stopping = false;
+      } else if (!cfd_killed && since(cfd_noticed) > k_kill_grace_s) {
+        cfd->signal_group_left(SIGKILL);
+        cfd_killed = true;
+      }
     }
     const bool others_running = (cfd != nullptr && !cfd->ended()) || (monitor != nullptr && !monitor->ended());
-    if (sim.ended() && !others_running) return cfd_early;
+    if (sim.ended() && !others_running && !cfd_stopping) return failure;
     if (sim.ended() && !stop_at) stop_at = std::chrono::steady_clock::now();
     if (stop_at) {
-      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - *stop_at).count();
+      const double waited = since(*stop_at);
       const int sig = waited > k_shutdown_grace_s + 10.0 ? SIGKILL : waited > k_shutdown_grace_s ? SIGTERM : 0;
       if (sig != 0) {
         for (Child* c : all) {
           if (c != nullptr && !c->ended()) c->signal_group(sig);
         }
+        if (cfd_stopping) cfd->signal_group_left(SIGKILL);
       }
     }
   }
@@ -427,10 +519,14 @@ json merged_summary(json summary, const fs::path& scenario_file, const scenario:
 
 // The run's exit status and, when it is not 0, what failed.
 std::pair<int, std::string> run_status(const Stopping& stop, const Child& sim, const Child* cfd,
-                                       const std::string& cfd_early, bool sim_summary) {
+                                       const CfdFailure& cfd_early, bool sim_summary) {
   std::string killed = stop.killed() ? "; a process that did not end within its grace was killed" : "";
   if (stop.signal() != 0) return {128 + stop.signal(), "stopped by " + process::signal_name(stop.signal()) + killed};
-  if (!cfd_early.empty()) return {k_status_cfd_failed, cfd_early + "; the run was stopped" + killed};
+  if (cfd_early.before_flight) return {k_status_cfd_failed, cfd_early.why + "; the run was stopped" + killed};
+  if (!cfd_early.why.empty()) {
+    return {k_status_cfd_failed, cfd_early.why + "; the rest of the CFD was stopped and the flight went on on its own "
+                                                 "inflow (pilcfd-sim: " + sim.status_text() + ")"};
+  }
   if (sim.status() != 0) return {sim.status(), sim_failure(sim.status()) + " (pilcfd-sim: " + sim.status_text() + ")"};
   if (cfd != nullptr && cfd->status() != 0) {
     return {k_status_cfd_failed, "the flight passed but the CFD side ended with " + cfd->status_text()};
@@ -453,12 +549,16 @@ RunResult run_one(const fs::path& scenario_file, const scenario::Scenario& sc, c
   Stopping stop({cfd.get(), sim.get(), monitor.get()}, sim.get());                                         // 4
   StallWatch stalls({cfd.get(), sim.get(), monitor.get()});
   stalls.watch_progress(sim.get(), sim_dir / "timeseries.csv.partial");  // flushed at least once a second
-  const std::string cfd_early = wait_for_the_flight(*sim, cfd.get(), monitor.get(), stop, stalls);
+  const CfdFailure cfd_early = wait_for_the_flight(*sim, cfd.get(), monitor.get(), stop, stalls, dir / "cfd" / "cfd.log",
+                                                   sim_dir / "timeseries.csv.partial");
   std::vector<std::string> problems;                                                                       // 5
   json sim_summary = collect_sim_folder(sim_dir, dir, problems);
   const bool had_summary = sim_summary.is_object();
   RunResult r;
   r.summary = merged_summary(std::move(sim_summary), scenario_file, sc, dir, *sim, cfd.get(), monitor.get());
+  // `faults`: the sim's records, then what the launcher saw.
+  if (!r.summary.contains("faults") || !r.summary["faults"].is_array()) r.summary["faults"] = json::array();
+  if (cfd_early.fault.is_object()) r.summary["faults"].push_back(cfd_early.fault);
   for (auto it = summary_extra.begin(); it != summary_extra.end(); ++it) r.summary[it.key()] = it.value();
   auto [status, failure] = run_status(stop, *sim, cfd.get(), cfd_early, had_summary);
   for (const std::string& p : problems) std::cerr << "pilcfd: " << p << "\n";

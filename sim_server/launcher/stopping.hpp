@@ -5,9 +5,9 @@
 //   - a first SIGINT asks: the sim gets SIGTERM (it ends its flight at the
 //     step, writes its outputs and sends CMD_STOP to the CFD) and
 //     k_stop_grace_s to end;
-//   - a second SIGINT, a SIGTERM, or the CFD side failing while the sim runs
-//     orders: every child's process group gets SIGTERM now and
-//     k_kill_grace_s to end;
+//   - a second SIGINT, a SIGTERM, or the CFD side failing before the flight
+//     began (the sim still waits for its bridge) orders: every child's
+//     process group gets SIGTERM now and k_kill_grace_s to end;
 //   - past the grace, every child still running is killed: SIGKILL to its
 //     process group (mpirun and its ranks, the monitor, the sim).
 // Each SIGTERM is followed by SIGCONT, so that a stopped child (SIGSTOP, a
@@ -48,7 +48,7 @@ class Stopping {
 
   // Reads the stop flag and sends what is due; call once per loop turn.
   void poll();
-  // Orders the run to stop now (the CFD side failed while the sim runs).
+  // Orders the run to stop now (the CFD side failed before the flight began).
   void order(const std::string& why);
 
   // The first stop signal received (0: none).

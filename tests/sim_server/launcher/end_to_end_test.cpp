@@ -4,10 +4,11 @@
 // freeze and 2 s of position hold on the live CFD's inflow. Checks that every
 // exchange was answered and flown on, that the CFD's velocities are finite
 // and physical, that the aircraft stayed put, that lockstep runs are
-// bit-identical, and that a solver rank killed mid-run stops the run at
-// once (the flight is no longer the coupled run it was meant to be), keeps
-// the CFD's log and slices, and leaves no process behind; so does a SIGINT
-// mid-run (exit 130).
+// bit-identical, and that a solver rank killed mid-run has the launcher
+// stop the rest of the cluster and say so while the flight goes on on its
+// own inflow to its end (exit 6, both sides' `faults` records), keeps the
+// CFD's log and slices, and leaves no process behind; a SIGINT mid-run
+// ends the run (exit 130) and keeps them too.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -127,6 +128,7 @@ TEST_F(EndToEnd, CoupledSmokeRunAnswersEveryExchangeWithPhysicalVelocities) {
   EXPECT_EQ(s["cfd_fallbacks"].get<int>(), 0);
   EXPECT_FALSE(s["cfd_lost"].get<bool>());
   EXPECT_DOUBLE_EQ(s["free_flight_fraction_on_cfd"].get<double>(), 1.0);
+  EXPECT_EQ(s["faults"], nlohmann::json::array()) << s["faults"].dump(2);
   // Physical velocities. Momentum theory: v_h = sqrt(T / 2 rho A) at the
   // disk out of ground effect; at z/R = 1 the ground lowers the induced
   // velocity (Cheeseman-Bennett, common/include/pilcfd/common/ground_effect.hpp), so the CFD's
@@ -172,7 +174,16 @@ TEST_F(EndToEnd, LockstepCoupledRunsAreBitIdentical) {
   EXPECT_EQ(a.summary["mean_disk_downwash_mps"], b.summary["mean_disk_downwash_mps"]);
 }
 
-TEST_F(EndToEnd, ASolverRankKilledStopsTheRunAtOnceKeepsTheCfdOutputsAndLeavesNoProcess) {
+// The record of `kind` in summary.json `faults` (null: none).
+nlohmann::json fault_of(const nlohmann::json& s, const std::string& kind) {
+  if (!s.contains("faults")) return nullptr;
+  for (const auto& f : s["faults"]) {
+    if (f.value("kind", "") == kind) return f;
+  }
+  return nullptr;
+}
+
+TEST_F(EndToEnd, ASolverRankKilledStopsTheClusterAndTheFlightGoesOnOnItsOwnInflowToItsEnd) {
   const std::string out = out_dir("kill");
   std::filesystem::remove_all(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -181,20 +192,53 @@ TEST_F(EndToEnd, ASolverRankKilledStopsTheRunAtOnceKeepsTheCfdOutputsAndLeavesNo
   const std::vector<pid_t> solvers = wait_until_flying(out);
   ASSERT_EQ(solvers.size(), 2u) << "the solver ranks never came up";
   ASSERT_EQ(kill(solvers[1], SIGKILL), 0);
+  const auto killed_at = std::chrono::steady_clock::now();
   const Flown f = read_run(out, launcher.wait_exit(120s));
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // The run stopped when the CFD side ended: exit 6, not passed, the
-  // failure named; the CFD's log and slices are kept.
+  const auto now = std::chrono::steady_clock::now();
+  const double wall_s = std::chrono::duration<double>(now - t0).count();
+  const double since_kill_s = std::chrono::duration<double>(now - killed_at).count();
+  // The run says the CFD failed: exit 6, not passed, the failure named.
   EXPECT_EQ(f.status, 6) << f.summary.dump(2);
   const auto& s = f.summary;
   EXPECT_FALSE(s["passed"].get<bool>());
   EXPECT_EQ(s["exit_status"], 6);
   EXPECT_NE(s["failure"].get<std::string>().find("the CFD side ended"), std::string::npos) << s.dump(2);
+  EXPECT_NE(s["failure"].get<std::string>().find("own inflow"), std::string::npos) << s.dump(2);
   EXPECT_TRUE(s.contains("cfd_failed"));
+  // The flight went on to its scenario end (3 s: 300 rows and the header)
+  // on its own inflow once the CFD fell silent, and its outputs are complete.
+  ASSERT_EQ(f.rows.size(), 301u) << launcher.output();
+  EXPECT_NEAR(std::stod(f.rows.back()), 3.0, 1e-9);
+  EXPECT_NE(f.rows.back().find(",pitt_peters,"), std::string::npos) << f.rows.back();
+  EXPECT_TRUE(s["cfd_lost"].get<bool>());
+  EXPECT_GT(s["unanswered_exchanges"].get<int>(), 0);
+  EXPECT_LT(s["free_flight_fraction_on_cfd"].get<double>(), 1.0);
+  EXPECT_LT(s["max_position_error_ft"].get<double>(), 5.0);  // it flew on, and stayed put
+  // The faults: the launcher saw the solver rank die (mpirun's report) and
+  // stopped the cluster; the sim saw no reply within cfd_timeout_s (5 s:
+  // it cannot have acted sooner, nor later than the test saw the run end).
+  const nlohmann::json rank = fault_of(s, "solver_rank_died");
+  ASSERT_TRUE(rank.is_object()) << s["faults"].dump(2);
+  EXPECT_EQ(rank["action"], "cluster_stopped");
+  ASSERT_TRUE(rank["detected_after_s"].is_number()) << rank.dump();
+  EXPECT_GE(rank["detected_after_s"].get<double>(), 0.0);
+  EXPECT_LT(rank["detected_after_s"].get<double>(), 7.0);  // SIGKILL after 5 s at the latest
+  ASSERT_TRUE(rank["t_s"].is_number()) << rank.dump();
+  EXPECT_GT(rank["t_s"].get<double>(), 0.0);
+  EXPECT_LT(rank["t_s"].get<double>(), 3.0);
+  const nlohmann::json lost = fault_of(s, "bridge_lost");
+  ASSERT_TRUE(lost.is_object()) << s["faults"].dump(2);
+  EXPECT_EQ(lost["action"], "own_inflow");
+  EXPECT_GE(lost["detected_after_s"].get<double>(), 5.0);
+  EXPECT_LT(lost["detected_after_s"].get<double>(), since_kill_s);
+  EXPECT_GT(lost["t_s"].get<double>(), 0.0);
+  EXPECT_LT(lost["t_s"].get<double>(), 3.0);
+  // It says so (stderr has the same lines); the CFD's log and slices are kept.
+  EXPECT_NE(s["failure"].get<std::string>().find("the rest of the CFD was stopped"), std::string::npos) << s.dump(2);
   EXPECT_TRUE(std::filesystem::exists(out + "/cfd/cfd.log"));
   EXPECT_FALSE(std::filesystem::is_empty(out + "/cfd/slices"));
   EXPECT_FALSE(std::filesystem::exists(out + "/sim"));  // the sim's outputs moved up
-  // Nothing hung (the kill grace at most), and no process is left.
+  // Nothing hung, and no process is left.
   EXPECT_LT(wall_s, 60.0);
   EXPECT_TRUE(processes_with(out).empty());
 }
