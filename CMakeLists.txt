@@ -25,6 +25,7 @@ include(PilcfdWarnings)
 include(PilcfdLayering)
 
 add_subdirectory(common)
+add_subdirectory(deploy/lab/linkem)
 if(PILCFD_ENABLE_NET)
   add_subdirectory(idl)
   add_subdirectory(net)

@@ -23,6 +23,7 @@ add_subdirectory(layering)
 add_subdirectory(docs)
 add_subdirectory(tools)
 add_subdirectory(mpi)
+add_subdirectory(lab_faults)
 # One folder per component, added when the component is built.
 if(PILCFD_ENABLE_NET)
   add_subdirectory(net)

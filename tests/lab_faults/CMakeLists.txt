@@ -1,0 +1,12 @@
+# The lab's link emulator (deploy/lab/linkem/): its impairment model alone
+# (unit), and the emulator carrying a host's link in a namespace lab,
+# measured with a UDP echo (functional; needs root for network namespaces,
+# skipped where they are not permitted).
+pilcfd_add_gtest(NAME test_linkem_model SOURCES impairment_test.cpp LIBS pilcfd_linkem_model LABELS unit)
+add_executable(pilcfd-lab-echo lab_echo.cpp)
+target_link_libraries(pilcfd-lab-echo PRIVATE pilcfd_warnings)
+pilcfd_add_gtest(NAME test_lab_link SOURCES lab_link_test.cpp LIBS nlohmann_json::nlohmann_json LABELS functional
+  TIMEOUT 180)
+target_compile_definitions(test_lab_link PRIVATE PILCFD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PILCFD_LINKEM_EXE="$<TARGET_FILE:pilcfd-linkem>" PILCFD_LAB_ECHO_EXE="$<TARGET_FILE:pilcfd-lab-echo>")
+add_dependencies(test_lab_link pilcfd-linkem pilcfd-lab-echo)
