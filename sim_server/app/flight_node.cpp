@@ -436,11 +436,13 @@ void print_summary(const scenario::Scenario& sc, const nlohmann::json& summary, 
 // under the autopilot the inputs are not flown at all.
 class PilotWatch {
  public:
-  explicit PilotWatch(bool piloted) : m_piloted(piloted) {}
+  PilotWatch(std::string name, bool piloted) : m_name(std::move(name)), m_piloted(piloted) {}
   void observe(bool fresh, double t_s, net::Nanoseconds received_at, net::Nanoseconds now, scenario::FaultLog& faults) {
     if (fresh) {
       if (m_out) {
         faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since), "pilot_resumed"});
+        std::cerr << "pilcfd-sim: " << m_name << ": t = " << t_s << " s: PilotInput back after "
+                  << seconds(now - m_out_since) << " s\n";
         m_out = false;
       }
       m_heard = true;
@@ -452,11 +454,15 @@ class PilotWatch {
       m_out_since = m_last_received;
       faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since),
                   m_piloted ? "inceptor_hold" : "autopilot_unaffected"});
+      std::cerr << "pilcfd-sim: " << m_name << ": t = " << t_s << " s: no fresh PilotInput for "
+                << seconds(now - m_out_since) << " s: "
+                << (m_piloted ? "inceptor hold (attitude, height and heading held)" : "the autopilot flies on") << "\n";
     }
   }
 
  private:
   static double seconds(net::Nanoseconds d) { return std::chrono::duration<double>(d).count(); }
+  std::string m_name;
   bool m_piloted;
   bool m_heard = false, m_out = false;
   double m_last_t_s = 0.0, m_out_t_s = 0.0;
@@ -485,7 +491,7 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   SimLinks links(wall);
   Pacer pacer(wall, pace, run.dt_s());
   scenario::FaultLog faults;  // summary.json `faults`
-  PilotWatch pilot_watch(sc.controller == scenario::ControllerMode::piloted);
+  PilotWatch pilot_watch(sc.name, sc.controller == scenario::ControllerMode::piloted);
   if (sc.coupling.mode == scenario::CouplingMode::full) {
     inflow = std::make_unique<CoupledSide>(sc, run, links, wall, pace, opt, faults);
   }
