@@ -19,6 +19,11 @@
 # own clock: each process's output lines are stamped as they arrive.
 #
 #   deploy/lab/fault-bench.sh [--out DIR] [--build DIR] [--faults "none delay ..."] [--delay "D J"]
+#                             [--pace realtime|scaled:F]
+# --pace scaled:F (F x real time; a piloted flight cannot be lockstep): the
+# sim waits for each reply (up to cfd_timeout_s, 5 s), so a kill's
+# detection does not depend on whether the CFD keeps up with real time on
+# a loaded machine.
 # PILCFD_LAB, when set, is the prefix of the labs' names (PREFIX-FAULT).
 #
 # The scenario is scenarios/hover_ige_1R_smoke.toml made lighter so that the
@@ -32,6 +37,7 @@ BUILD="$REPO/build/release"
 OUT="$REPO/build/bench/fault_bench"
 FAULTS="none delay loss cut rank bridge cockpit"
 DELAY="20ms 5ms"
+PACE="realtime"
 die() { echo "fault-bench.sh: error: $*" >&2; exit 2; }
 while [[ $# -gt 0 ]]; do
     case "$1" in
@@ -39,7 +45,8 @@ while [[ $# -gt 0 ]]; do
         --build) BUILD="${2:?}"; shift 2 ;;
         --faults) FAULTS="${2:?}"; shift 2 ;;
         --delay) DELAY="${2:?}"; shift 2 ;;
-        -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
+        --pace) PACE="${2:?}"; shift 2 ;;
+        -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
         *) die "unknown option '$1' (see --help)" ;;
     esac
 done
@@ -122,7 +129,7 @@ run_fault() {
         "$MONITOR" --quiet --exit-on-end --json-summary "$d/monitor.json" > "$d/monitor.log" 2>&1 &
     pids+=($!)
     "$NETNS" exec sim env CYCLONEDDS_URI="file://$cfg/cyclonedds-sim.xml" \
-        "$SIM" run "$SCENARIO" --pace realtime --out "$d/run" --progress lines > >(stamp > "$d/sim.log") 2>&1 &
+        "$SIM" run "$SCENARIO" --pace "$PACE" --out "$d/run" --progress lines > >(stamp > "$d/sim.log") 2>&1 &
     local sim_pid=$!
     pids+=("$sim_pid")
     "$NETNS" exec cockpit env CYCLONEDDS_URI="file://$cfg/cyclonedds-cockpit.xml" \
@@ -155,7 +162,7 @@ run_fault() {
         echo "fault-bench.sh: $fault: no process to kill" >&2
     fi
     # The flight to its end (realtime: FLIGHT_S plus the sim's own set-up).
-    for i in $(seq 1 900); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
+    for i in $(seq 1 2400); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
     echo "$EPOCHREALTIME sim_ended" >> "$d/events.log"
     # The bridge ends on the sim's CMD_STOP, the monitor on PHASE_ENDED.
     for i in $(seq 1 200); do
@@ -172,7 +179,8 @@ run_fault() {
 }
 
 "$PILCFD_LINKEM" --check delay $DELAY > /dev/null || die "--delay: '$DELAY' is not D J (e.g. \"20ms 5ms\")"
-echo "fault-bench.sh: faults: $FAULTS (delay $DELAY); $FLIGHT_S s flights at realtime pacing; -> $OUT"
+[[ "$PACE" == realtime || "$PACE" =~ ^scaled:[0-9.]+$ ]] || die "--pace: '$PACE' is not realtime or scaled:F"
+echo "fault-bench.sh: faults: $FAULTS (delay $DELAY); $FLIGHT_S s flights at $PACE pacing; -> $OUT"
 for f in $FAULTS; do
     echo "fault-bench.sh: $f ..."
     run_fault "$f" || true

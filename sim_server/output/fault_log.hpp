@@ -14,8 +14,8 @@
 //                                          no more requests
 //                       pilot_input_lost   PilotInput older than the pilot timeout
 //                       solver_rank_died, bridge_died   (the launcher) from mpirun's report
-//   t_s               the sim time the fault began: the last good message's
-//                     arrival as the recorder saw it
+//   t_s               the sim time the fault began: the newest message's
+//                     arrival as the recorder saw it (a refused reply's own)
 //   detected_after_s  wall-clock seconds from then until the action
 //   action            own_inflow, resumed_coupling, inceptor_hold,
 //                     pilot_resumed, autopilot_unaffected, cluster_stopped

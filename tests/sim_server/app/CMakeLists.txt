@@ -10,7 +10,8 @@ target_compile_definitions(test_sim_cli PRIVATE ${PILCFD_SIM_TEST_DEFS}
   PILCFD_PITCH_BUDGET_EXE="$<TARGET_FILE:pilcfd-pitch-budget>")
 add_dependencies(test_sim_cli pilcfd-sim pilcfd-pitch-budget)
 
-pilcfd_add_gtest(NAME test_piloted_node SOURCES piloted_test.cpp LIBS pilcfd::net LABELS functional TIMEOUT 120)
+pilcfd_add_gtest(NAME test_piloted_node SOURCES piloted_test.cpp LIBS pilcfd::net nlohmann_json::nlohmann_json
+  LABELS functional TIMEOUT 120)
 target_compile_definitions(test_piloted_node PRIVATE
   PILCFD_SIM="$<TARGET_FILE:pilcfd-sim>" PILCFD_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(test_piloted_node pilcfd-sim)

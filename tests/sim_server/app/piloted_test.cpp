@@ -2,11 +2,14 @@
 // cockpit: it publishes a scripted PilotInput stream at 50 Hz (centred, then
 // a lateral stick step), reads AircraftState, sees the commanded roll
 // attitude reached per the ACAH response, then stops the stream and sees the
-// controller hold (inceptor_hold set, attitude back to level, height held).
+// controller hold (inceptor_hold set, attitude back to level, height held)
+// and summary.json's `faults` record it.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "child_process.hpp"
@@ -82,4 +85,15 @@ TEST(PilotedNode, StickStepGivesRollAttitudeAndLossOfStreamGivesHold) {
   command.write(stop, net::Nanoseconds{0});
   int rc = sim.wait_exit(20s);
   EXPECT_EQ(rc, 4) << "a stopped run exits 4 and says so in summary.json";
+  // summary.json `faults`: the lost stream, held for; not before the 0.25 s
+  // timeout, nor later than the 6 s without a stream.
+  std::ifstream in(out_dir + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  ASSERT_EQ(summary["faults"].size(), 1u) << summary["faults"].dump(2);
+  const nlohmann::json& f = summary["faults"][0];
+  EXPECT_EQ(f["kind"], "pilot_input_lost");
+  EXPECT_EQ(f["action"], "inceptor_hold");
+  EXPECT_GE(f["detected_after_s"].get<double>(), 0.25);
+  EXPECT_LT(f["detected_after_s"].get<double>(), 6.0);
+  EXPECT_GT(f["t_s"].get<double>(), 0.0);
 }

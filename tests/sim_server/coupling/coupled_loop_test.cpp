@@ -122,6 +122,7 @@ TEST_F(CoupledLoop, LockstepAnswersEveryExchangeAndFliesOnTheCfd) {
   for (std::size_t i = 2; i < inflow.size(); ++i) ASSERT_EQ(inflow[i], "cfd") << "row " << i;
   // The stand-in saw every request, answered each, and the final CMD_STOP.
   EXPECT_EQ(r.standin_result, "result 150 150 1");
+  EXPECT_EQ(s["faults"], nlohmann::json::array());  // no fault: an empty list
   EXPECT_GT(s["process_cpu_s"]["pilcfd-sim"].get<double>(), 0.0);
   // The aircraft stays put (the stand-in's inflow is what Pitt-Peters gives in hover).
   EXPECT_LT(s["max_position_error_ft"].get<double>(), 2.0);
@@ -159,6 +160,17 @@ TEST_F(CoupledLoop, MalformedRepliesAreRefusedAndTheRotorFallsBackForThatExchang
     bool mentions = false;
     for (const auto& e : s["coupling_events"]) mentions = mentions || e.get<std::string>().find("refused") != std::string::npos;
     EXPECT_TRUE(mentions) << fault;
+    // Two fault records: the rotor left the CFD, then came back; both dated
+    // from the refused reply's arrival (taken while exchange 41, at 0.80 s, waited).
+    ASSERT_EQ(s["faults"].size(), 2u) << fault << s["faults"].dump(2);
+    EXPECT_EQ(s["faults"][0]["kind"], "cfd_reply_refused") << fault;
+    EXPECT_EQ(s["faults"][0]["action"], "own_inflow") << fault;
+    EXPECT_EQ(s["faults"][1]["kind"], "cfd_reply_refused") << fault;
+    EXPECT_EQ(s["faults"][1]["action"], "resumed_coupling") << fault;
+    for (const auto& f : s["faults"]) {
+      EXPECT_NEAR(f["t_s"].get<double>(), 0.80, 1e-9) << fault;
+      EXPECT_GE(f["detected_after_s"].get<double>(), 0.0) << fault;
+    }
   }
 }
 
@@ -181,6 +193,15 @@ TEST_F(CoupledLoop, SilenceLosesTheCfdAndTheRunGoesOn) {
     for (std::size_t i = 62; i < inflow.size(); ++i) ASSERT_EQ(inflow[i], "pitt_peters") << fault << " row " << i;
     EXPECT_LT(s["max_position_error_ft"].get<double>(), 2.0) << fault;
     EXPECT_LT(wall_s, 30.0) << fault;  // nothing hung
+    // One fault record: the CFD lost, dated from the last reply (to
+    // exchange 30, taken while exchange 31 at 0.60 s waited), acted on after
+    // the 1 s timeout, which cannot be more than the test saw the run take.
+    ASSERT_EQ(s["faults"].size(), 1u) << fault << s["faults"].dump(2);
+    EXPECT_EQ(s["faults"][0]["kind"], "bridge_lost") << fault;
+    EXPECT_EQ(s["faults"][0]["action"], "own_inflow") << fault;
+    EXPECT_NEAR(s["faults"][0]["t_s"].get<double>(), 0.60, 1e-9) << fault;
+    EXPECT_GE(s["faults"][0]["detected_after_s"].get<double>(), 1.0) << fault;
+    EXPECT_LT(s["faults"][0]["detected_after_s"].get<double>(), wall_s) << fault;
   }
 }
 
@@ -230,6 +251,11 @@ TEST_F(CoupledLoop, RealtimeNeverWaitsAndFallsBackPastTheStalenessLimit) {
   EXPECT_GE(sim_span_s / wall_span_s, 0.8) << sim_span_s << " s of sim time in " << wall_span_s << " s";
   EXPECT_LE(sim_span_s / wall_span_s, 1.2) << sim_span_s << " s of sim time in " << wall_span_s << " s";
   EXPECT_GE(s["cfd_fallbacks"].get<int>(), 1);
+  bool stale_recorded = false;
+  for (const auto& f : s["faults"]) {
+    stale_recorded = stale_recorded || (f["kind"] == "cfd_link_stale" && f["action"] == "own_inflow");
+  }
+  EXPECT_TRUE(stale_recorded) << s["faults"].dump(2);
   EXPECT_LT(s["free_flight_fraction_on_cfd"].get<double>(), 1.0);
   EXPECT_LE(s["max_cfd_staleness_s"].get<double>(), 0.1 + 1e-9);  // never flown on older flow
   // AircraftState said so.
