@@ -27,7 +27,9 @@
 # PILCFD_LAB, when set, is the prefix of the labs' names (PREFIX-FAULT).
 #
 # The scenario is scenarios/hover_ige_1R_smoke.toml made lighter so that the
-# CFD keeps up with real time on 2 busy cores: a 144 x 144 x 96 ft box
+# CFD can keep up with real time on 2 cores not loaded by others (under a
+# heavy load it cannot, and the rotor flies on its own inflow throughout:
+# docs/deploy.md "Faults"; --pace scaled:F then shows the kills): a 144 x 144 x 96 ft box
 # around the same 8 ft core, piloted, 1 s freeze + 14 s, staleness limit
 # 0.5 s, a checkpoint every 50 CFD steps (written in OUT/scenario.toml).
 set -euo pipefail
@@ -46,7 +48,7 @@ while [[ $# -gt 0 ]]; do
         --faults) FAULTS="${2:?}"; shift 2 ;;
         --delay) DELAY="${2:?}"; shift 2 ;;
         --pace) PACE="${2:?}"; shift 2 ;;
-        -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
         *) die "unknown option '$1' (see --help)" ;;
     esac
 done
