@@ -429,15 +429,16 @@ void print_summary(const scenario::Scenario& sc, const nlohmann::json& summary, 
   }
 }
 
-// The pilot's inceptor as a fault: once a PilotInput has been flown, a step
+// The pilot's inceptor as a fault (piloted runs; under the autopilot the
+// inputs are not flown at all): once a PilotInput has been flown, a step
 // without a fresh one begins an outage (dated from the last input's
-// arrival), and the next fresh one ends it. Piloted, the controller holds
-// meanwhile (FlightController: attitude, height and heading hold);
-// under the autopilot the inputs are not flown at all.
+// arrival), and the next fresh one ends it. The controller holds meanwhile
+// (FlightController: attitude, height and heading hold).
 class PilotWatch {
  public:
   PilotWatch(std::string name, bool piloted) : m_name(std::move(name)), m_piloted(piloted) {}
   void observe(bool fresh, double t_s, net::Nanoseconds received_at, net::Nanoseconds now, scenario::FaultLog& faults) {
+    if (!m_piloted) return;
     if (fresh) {
       if (m_out) {
         faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since), "pilot_resumed"});
@@ -452,11 +453,9 @@ class PilotWatch {
       m_out = true;
       m_out_t_s = m_last_t_s;
       m_out_since = m_last_received;
-      faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since),
-                  m_piloted ? "inceptor_hold" : "autopilot_unaffected"});
+      faults.add({"pilot_input_lost", m_out_t_s, seconds(now - m_out_since), "inceptor_hold"});
       std::cerr << "pilcfd-sim: " << m_name << ": t = " << t_s << " s: no fresh PilotInput for "
-                << seconds(now - m_out_since) << " s: "
-                << (m_piloted ? "inceptor hold (attitude, height and heading held)" : "the autopilot flies on") << "\n";
+                << seconds(now - m_out_since) << " s: inceptor hold (attitude, height and heading held)\n";
     }
   }
 

@@ -12,13 +12,13 @@
 //                                          (the launcher) the CFD side ended badly
 //                       bridge_lost        (lockstep) no reply within the timeout:
 //                                          no more requests
-//                       pilot_input_lost   PilotInput older than the pilot timeout
+//                       pilot_input_lost   (piloted) PilotInput older than the pilot timeout
 //                       solver_rank_died, bridge_died   (the launcher) from mpirun's report
 //   t_s               the sim time the fault began: the newest message's
 //                     arrival as the recorder saw it (a refused reply's own)
 //   detected_after_s  wall-clock seconds from then until the action
 //   action            own_inflow, resumed_coupling, inceptor_hold,
-//                     pilot_resumed, autopilot_unaffected, cluster_stopped
+//                     pilot_resumed, cluster_stopped
 // Plain: the caller measures the times (no clock here).
 
 #include <nlohmann/json.hpp>

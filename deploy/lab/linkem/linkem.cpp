@@ -31,7 +31,6 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -42,6 +41,7 @@
 #include <vector>
 
 #include "impairment.hpp"
+#include "pilcfd/common/files.hpp"
 
 namespace {
 
@@ -88,15 +88,15 @@ std::vector<std::string> words_of(const std::string& text) {
   return w;
 }
 
+// Into place (a temporary, synced, renamed), so a reader never sees half;
+// a failed write is reported and the emulator goes on.
 void write_into_place(const std::string& file, const std::string& text) {
   if (file.empty()) return;
-  const std::string tmp = file + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::trunc);
-    o << text;
-    if (!o) return;
+  try {
+    pilcfd::files::write_text_atomically(file, text);
+  } catch (const std::exception& e) {
+    std::cerr << "pilcfd-linkem: " << e.what() << "\n";
   }
-  std::rename(tmp.c_str(), file.c_str());
 }
 
 struct Queued {
