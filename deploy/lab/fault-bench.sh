@@ -11,7 +11,7 @@
 #            bridge's link (the sim-bridge path), from the start
 #   loss     5 % each way on the bridge's and the cockpit's links, from the start
 #   cut      the bridge's link cut at flight time ~5 s, restored 3 s later
-#   rank     solver rank 1 killed (SIGKILL) at ~5 s
+#   rank     a solver rank (MPI rank 2, the second solver) killed (SIGKILL) at ~5 s
 #   bridge   pilcfd-cfd-bridge killed (SIGKILL) at ~5 s
 #   cockpit  pilcfd-cockpit killed (SIGKILL) at ~5 s
 # The links of bridge and cockpit are emulated (pilcfd-linkem), so this runs
@@ -107,8 +107,10 @@ cleanup() {
 }
 trap cleanup EXIT INT TERM
 
-# A process of this run found by its own run folder in its command line.
-pid_of() { pgrep -f "$1" | head -1; }
+# The processes of this run whose command line begins with $1 (the
+# program's path, then its own run folder: mpirun's line, which holds the
+# same words further on, is not one of them), oldest first.
+pid_of() { pgrep -f "$1" | sort -n; }
 
 run_fault() {
     local fault="$1" d="$OUT/$1"
@@ -154,9 +156,9 @@ run_fault() {
             "$NETNS" cut bridge; echo "$EPOCHREALTIME inject cut" >> "$d/events.log"
             sleep "$CUT_FOR_S"
             "$NETNS" restore bridge; echo "$EPOCHREALTIME restore" >> "$d/events.log" ;;
-        rank) victim="$(pgrep -f "pilcfd-cfd-solver --case $SCENARIO --out $d/cfd" | sed -n 2p)" ;;
-        bridge) victim="$(pid_of "pilcfd-cfd-bridge --case $SCENARIO --out $d/cfd")" ;;
-        cockpit) victim="$(pid_of "pilcfd-cockpit --pilot-script $REPO/bench/piloted_hover_pilot.csv")" ;;
+        rank) victim="$(pid_of "^$SOLVER --case $SCENARIO --out $d/cfd" | sed -n 2p)" ;;  # MPI rank 2
+        bridge) victim="$(pid_of "^$BRIDGE --case $SCENARIO --out $d/cfd" | head -1)" ;;
+        cockpit) victim="$(pid_of "^$COCKPIT --pilot-script $REPO/bench/piloted_hover_pilot.csv" | head -1)" ;;
     esac
     if [[ -n "$victim" ]]; then
         kill -KILL "$victim"; echo "$EPOCHREALTIME inject kill $victim" >> "$d/events.log"
