@@ -26,6 +26,7 @@ include(PilcfdLayering)
 include(PilcfdFuzz)
 
 add_subdirectory(common)
+add_subdirectory(deploy/lab/linkem)
 if(PILCFD_ENABLE_NET)
   add_subdirectory(idl)
   add_subdirectory(net)

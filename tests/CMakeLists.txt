@@ -24,6 +24,7 @@ add_subdirectory(docs)
 add_subdirectory(tools)
 add_subdirectory(mpi)
 add_subdirectory(fuzz)
+add_subdirectory(lab_faults)
 # One folder per component, added when the component is built.
 if(PILCFD_ENABLE_NET)
   add_subdirectory(net)
