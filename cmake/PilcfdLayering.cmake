@@ -7,7 +7,7 @@
 # default include path (Cyclone's dds/dds.h, Boost, SDL).
 set(PILCFD_LAYERS
   "common|plain"
-  "deploy/lab/linkem|plain"
+  "deploy/lab/linkem/model|plain"
   "sim_server/fdm|plain"
   "sim_server/control|plain"
   "sim_server/scenario|plain"
