@@ -82,7 +82,7 @@ target_link_libraries(pilcfd_cfd_exchange PUBLIC pilcfd_cfd_core PRIVATE pilcfd_
 # The MPMD job and the bridge-manager links (MPI).
 add_library(pilcfd_cfd_mpmd STATIC mpmd/mpmd.cpp mpmd/links.cpp)
 add_library(pilcfd::cfd_mpmd ALIAS pilcfd_cfd_mpmd)
-target_link_libraries(pilcfd_cfd_mpmd PUBLIC pilcfd_cfd_exchange MPI::MPI_CXX PRIVATE pilcfd_warnings)
+target_link_libraries(pilcfd_cfd_mpmd PUBLIC pilcfd_cfd_exchange MPI::MPI_CXX ${CMAKE_DL_LIBS} PRIVATE pilcfd_warnings)
 
 # The solver ranks' side of the coupled loop.
 add_library(pilcfd_cfd_coupled STATIC coupled/coupled_solver.cpp coupled/search_thread.cpp)

@@ -1,14 +1,17 @@
 #include "bridge/bridge_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "mpmd/links.hpp"
+#include "mpmd/mpmd.hpp"
 #include "pilcfd/common/files.hpp"
 #include "pilcfd/common/percentile.hpp"
 #include "pilcfd/common/process.hpp"
@@ -20,8 +23,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
-Exchange from_sample(const msg::RotorSources& s) {
-  Exchange x;
+static_assert(sizeof(msg::Vec3f) == 3 * sizeof(float), "Vec3f is three packed floats");
+static_assert(msg::k_floats_per_source == kFloatsPerSource, "RotorSources carries a source as the exchange does");
+
+// The sample's header and its two arrays, copied once into `x` (a spare
+// exchange of the link, whose arrays keep their capacity): the float32
+// arrays go to the solver's manager as they are.
+void from_sample(const msg::RotorSources& s, WireExchange& x) {
+  x.kind = ExchangeKind::advance;
   x.sequence = s.header.sequence_number;
   x.sim_time_ns = s.header.sim_time_ns;
   x.advance_ns = s.advance_ns;
@@ -32,19 +41,10 @@ Exchange from_sample(const msg::RotorSources& s) {
   }
   x.cylinder.radius_m = s.search_radius_m;
   x.cylinder.half_height_m = s.search_half_height_m;
-  x.sources.resize(msg::source_count(s));
-  const float* f = s.source_floats._buffer;
-  for (std::size_t i = 0; i < x.sources.size(); ++i, f += msg::k_floats_per_source)
-    for (std::size_t d = 0; d < 3; ++d) {
-      x.sources[i].x_m[d] = f[d];
-      x.sources[i].f_N[d] = f[3 + d];
-    }
-  x.queries.resize(s.queries_cfd_m._length);
-  for (std::size_t i = 0; i < x.queries.size(); ++i) {
-    const msg::Vec3f& q = s.queries_cfd_m._buffer[i];
-    x.queries[i] = {q.x, q.y, q.z};
-  }
-  return x;
+  const std::size_t n = static_cast<std::size_t>(msg::source_count(s)) * kFloatsPerSource;
+  x.sources.assign(s.source_floats._buffer, s.source_floats._buffer + n);
+  x.queries.resize(kFloatsPerQuery * s.queries_cfd_m._length);
+  if (!x.queries.empty()) std::memcpy(x.queries.data(), s.queries_cfd_m._buffer, x.queries.size() * sizeof(float));
 }
 
 // What the bridge has sent to the solver and not yet answered.
@@ -79,11 +79,11 @@ class Bridge {
     bool solver_lost = false;
     while (stop_reason.empty()) {
       // 1. wait
-      m_waitset.wait(wait_time());
-      // 2. commands
-      take_commands(stop_reason);
-      // 3. sources
-      take_sources();
+      const std::vector<std::intptr_t> ready = m_waitset.wait(wait_time());
+      const auto has = [&](std::intptr_t tag) { return std::find(ready.begin(), ready.end(), tag) != ready.end(); };
+      // 2. commands, 3. sources (a reader takes only when the waitset says it holds data)
+      if (has(2)) take_commands(stop_reason);
+      if (has(1)) take_sources();
       // 4. forward
       forward();
       // 5. replies
@@ -115,17 +115,21 @@ class Bridge {
 
  private:
   // Step 1's sleep on the waitset (it wakes at once for DDS data): idle,
-  // 20 ms; with the solver, until about when its reply is due (the recent
-  // exchanges' median wall time, less a margin), then 0.5 ms polls of the
-  // MPI requests. Each poll costs CPU, so the bridge does not poll through
-  // the whole step (docs/cfd_bridge.md, "CPU seconds over a coupled run").
+  // 50 ms (the stop signals and timeouts are seen within it); with the
+  // solver, until about when its reply is due (0.8 of the recent exchanges'
+  // median wall time), then polls of the MPI requests, 0.5 ms apart at
+  // first and further apart the later the reply is (a quarter of the time
+  // past due, at most 2 ms). Each poll is a wake-up and an MPI progress
+  // call, so the bridge neither polls through the whole step nor at a fixed
+  // high rate through a slow one (docs/cfd_bridge.md, "No spinning").
   net::Nanoseconds wait_time() const {
-    if (m_flight.empty()) return 20ms;
+    if (m_flight.empty()) return 50ms;
     const auto since = std::chrono::steady_clock::now() - m_flight.front().sent_at;
     const std::size_t n = std::min<std::size_t>(m_recent_wall_s.size(), 9);
     const double due_s = n ? 0.8 * stats::percentile(std::vector<double>(m_recent_wall_s.end() - static_cast<std::ptrdiff_t>(n), m_recent_wall_s.end()), 0.5) : 0.0;
     const auto left = std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(due_s) - since);
-    return std::max<net::Nanoseconds>(500us, std::min<net::Nanoseconds>(left, 20ms));
+    if (left > 500us) return std::min<net::Nanoseconds>(left, 50ms);
+    return std::clamp<net::Nanoseconds>(-left / 4, 500us, 2ms);
   }
 
   void take_commands(std::string& stop_reason) {
@@ -142,7 +146,8 @@ class Bridge {
       m_last_sources = std::chrono::steady_clock::now();
       ++m_received;
       m_last_sequence = s.header.sequence_number;
-      Exchange x = from_sample(s);
+      WireExchange x = m_link.spare();
+      from_sample(s, x);
       if (auto why = check_exchange(x, m_cfg.dt_s)) {
         refuse(x.sequence, x.aircraft_id, "RotorSources " + std::to_string(x.sequence) + " refused: " + *why);
         return;
@@ -170,7 +175,7 @@ class Bridge {
         for (std::size_t i = 0; i + 1 < m_waiting.size(); ++i) answer_degraded(m_waiting[i].sequence, m_waiting[i].aircraft_id);
         m_waiting.erase(m_waiting.begin(), m_waiting.end() - 1);
       }
-      Exchange& x = m_waiting.front();
+      WireExchange& x = m_waiting.front();
       // The CFD advances toward where the sample asks (its sim time plus its
       // advance) from where everything forwarded so far leaves it, so folded
       // exchanges and samples the sim sent but the bridge never got (a
@@ -193,24 +198,23 @@ class Bridge {
       f.sequence = x.sequence;
       f.aircraft_id = x.aircraft_id;
       f.sent_at = std::chrono::steady_clock::now();
-      m_link.send(x);
+      m_link.send(std::move(x));
       m_flight.push_back(std::move(f));
       m_waiting.pop_front();
     }
   }
 
-  void publish(std::uint64_t answers, std::uint32_t aircraft, pilcfd_msg_FlowStatus status,
-               const std::vector<std::array<double, 3>>& v, std::int64_t wall_ns) {
+  // FLOW_FAILED carries no velocities; the others the last ones the solver
+  // gave (m_last_velocity, float32 as the solver's manager rounded them).
+  void publish(std::uint64_t answers, std::uint32_t aircraft, pilcfd_msg_FlowStatus status, std::int64_t wall_ns) {
     msg::FlowSamples f{};
     f.aircraft_id = aircraft;
     f.answers_sequence = answers;
     f.cfd_sim_time_ns = m_cfd_time_ns;
     f.status = status;
     f.solver_step_wall_ns = wall_ns;
-    std::vector<msg::Vec3f> vel(status == pilcfd_msg_FLOW_FAILED ? 0 : v.size());
-    for (std::size_t i = 0; i < vel.size(); ++i)
-      vel[i] = {static_cast<float>(v[i][0]), static_cast<float>(v[i][1]), static_cast<float>(v[i][2])};
-    net::view_sequence(f.velocity_cfd_mps, vel);
+    std::vector<msg::Vec3f> none;
+    net::view_sequence(f.velocity_cfd_mps, status == pilcfd_msg_FLOW_FAILED ? none : m_last_velocity);
     m_samples.write(f, net::Nanoseconds{m_cfd_time_ns});
     ++m_published;
     m_status_count[status == pilcfd_msg_FLOW_OK ? 0 : status == pilcfd_msg_FLOW_DEGRADED ? 1 : 2] += 1;
@@ -219,7 +223,7 @@ class Bridge {
   void refuse(std::uint64_t sequence, std::uint32_t aircraft, const std::string& why) {
     std::cerr << "pilcfd-cfd-bridge: " << why << "\n";
     m_telemetry.set_status(why);
-    publish(sequence, aircraft, pilcfd_msg_FLOW_FAILED, {}, 0);
+    publish(sequence, aircraft, pilcfd_msg_FLOW_FAILED, 0);
   }
 
   void answer_degraded(std::uint64_t sequence, std::uint32_t aircraft) {
@@ -228,10 +232,11 @@ class Bridge {
       return;
     }
     m_telemetry.set_status("solver behind: RotorSources " + std::to_string(sequence) + " folded into the next exchange");
-    publish(sequence, aircraft, pilcfd_msg_FLOW_DEGRADED, m_last_velocity, 0);
+    publish(sequence, aircraft, pilcfd_msg_FLOW_DEGRADED, 0);
   }
 
-  void publish_reply(const Reply& r) {
+  void publish_reply(const BridgeReply& br) {
+    const Reply& r = br.reply;
     if (m_flight.empty() || m_flight.front().sequence != r.sequence) {
       m_faults.push_back("solver replied to sequence " + std::to_string(r.sequence) + " out of order");
       return;
@@ -249,7 +254,8 @@ class Bridge {
       if (r.status == ReplyStatus::failed && (m_faults.empty() || m_faults.back() != r.reason)) m_faults.push_back(r.reason);
     }
     if (r.status != ReplyStatus::failed) {
-      m_last_velocity = r.velocity_mps;
+      m_last_velocity.resize(br.velocity.size() / 3);
+      std::memcpy(m_last_velocity.data(), br.velocity.data(), br.velocity.size() * sizeof(float));
       const double wall_s = static_cast<double>(r.wall_ns) * 1e-9;
       const double advance_s = static_cast<double>(r.steps) * m_cfg.dt_s;
       m_wall_s += wall_s;
@@ -260,7 +266,7 @@ class Bridge {
       m_telemetry.record_step(wall_s, advance_s);
       if (r.force_outside_domain_N > 0.0) m_force_outside_N = std::max(m_force_outside_N, r.force_outside_domain_N);
     }
-    publish(r.sequence, f.aircraft_id, status, r.velocity_mps, r.wall_ns);
+    publish(r.sequence, f.aircraft_id, status, r.wall_ns);
     m_telemetry.set_counter("exchanges_received", m_received);
     m_telemetry.set_counter("flow_samples_published", m_published);
     m_telemetry.set_counter("flow_failed", m_status_count[2]);
@@ -293,9 +299,9 @@ class Bridge {
       }
       for (const InFlight& f : m_flight) refuse(f.sequence, f.aircraft_id, "no reply from the CFD before the end: " + reason);
       if (m_flight.empty()) {
-        Exchange stop;
+        WireExchange stop;
         stop.kind = ExchangeKind::stop;
-        m_link.send(stop);
+        m_link.send(std::move(stop));
         while (std::chrono::steady_clock::now() < until && !(final_report = m_link.poll_final())) std::this_thread::sleep_for(500us);
       }
       if (!final_report) {
@@ -353,7 +359,7 @@ class Bridge {
   net::WaitSet m_waitset;
   BridgeLink m_link;
 
-  std::deque<Exchange> m_waiting;
+  std::deque<WireExchange> m_waiting;
   std::deque<InFlight> m_flight;
   bool m_first_seen = false;
   std::chrono::steady_clock::time_point m_last_sources;
@@ -361,7 +367,7 @@ class Bridge {
   std::uint64_t m_status_count[3] = {0, 0, 0};
   std::int64_t m_cfd_time_ns = 0;
   std::int64_t m_scheduled_ns = 0;  // CFD time at the end of everything forwarded to the solver
-  std::vector<std::array<double, 3>> m_last_velocity;
+  std::vector<msg::Vec3f> m_last_velocity;  // the last velocities from the solver
   std::vector<double> m_step_wall;
   std::vector<double> m_recent_wall_s;  // send to reply, the last exchanges
   double m_wall_s = 0.0, m_advanced_s = 0.0, m_force_outside_N = 0.0;
@@ -373,6 +379,9 @@ class Bridge {
 
 int run_bridge(const CaseConfig& cfg, const std::filesystem::path& out_dir, MpmdWorld& world) {
   Bridge b(cfg, out_dir, world);
+  // The bridge only polls between sleeps: no yield in its MPI progress
+  // calls (mpmd.hpp); back for the blocking calls of the job's end.
+  const NoYieldWhenIdle no_yield;
   return b.run();
 }
 

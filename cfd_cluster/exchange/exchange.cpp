@@ -25,23 +25,30 @@ constexpr std::size_t kMaxQueries = 200'000;
 
 }  // namespace
 
-std::optional<std::string> check_exchange(const Exchange& x, double dt_s) {
-  if (x.sources.size() > kMaxSources) return "too many source points: " + std::to_string(x.sources.size()) + " (at most " + std::to_string(kMaxSources) + ")";
-  if (x.queries.size() > kMaxQueries) return "too many query points: " + std::to_string(x.queries.size()) + " (at most " + std::to_string(kMaxQueries) + ")";
+namespace {
+
+// The checks of check_exchange on any form: `source(i)` and `query(i)` give
+// point i in double. `points_pass`: every point is known to pass (the
+// per-point tests are skipped).
+template <class SourceAt, class QueryAt>
+std::optional<std::string> check_points(std::size_t n_sources, std::size_t n_queries, std::int64_t advance_ns, const SearchCylinder& c,
+                                        double dt_s, SourceAt source, QueryAt query, bool points_pass = false) {
+  if (n_sources > kMaxSources) return "too many source points: " + std::to_string(n_sources) + " (at most " + std::to_string(kMaxSources) + ")";
+  if (n_queries > kMaxQueries) return "too many query points: " + std::to_string(n_queries) + " (at most " + std::to_string(kMaxQueries) + ")";
   const double dt_ns = dt_s * 1e9;
-  const double steps = static_cast<double>(x.advance_ns) / dt_ns;
+  const double steps = static_cast<double>(advance_ns) / dt_ns;
   const double whole = std::round(steps);
-  if (!(whole >= 1.0) || std::fabs(static_cast<double>(x.advance_ns) - whole * dt_ns) > 0.5)
-    return "advance_ns " + std::to_string(x.advance_ns) + " is not a whole number (>= 1) of CFD steps of " +
+  if (!(whole >= 1.0) || std::fabs(static_cast<double>(advance_ns) - whole * dt_ns) > 0.5)
+    return "advance_ns " + std::to_string(advance_ns) + " is not a whole number (>= 1) of CFD steps of " +
            std::to_string(static_cast<long long>(std::llround(dt_ns))) + " ns";
-  const SearchCylinder& c = x.cylinder;
   if (!finite3(c.hub_m) || !finite3(c.axis) || !std::isfinite(c.radius_m) || !std::isfinite(c.half_height_m))
     return std::string("search cylinder not finite");
   const double n = std::sqrt(c.axis[0] * c.axis[0] + c.axis[1] * c.axis[1] + c.axis[2] * c.axis[2]);
   if (std::fabs(n - 1.0) > 1e-3) return "disk_normal_cfd is not a unit vector (length " + std::to_string(n) + ")";
   if (!(c.radius_m > 0.0) || !(c.half_height_m > 0.0)) return std::string("search cylinder radius and half height must be positive");
-  for (std::size_t i = 0; i < x.sources.size(); ++i) {
-    const SourcePoint& s = x.sources[i];
+  if (points_pass) return std::nullopt;
+  for (std::size_t i = 0; i < n_sources; ++i) {
+    const SourcePoint s = source(i);
     if (!finite3(s.x_m) || !finite3(s.f_N)) return "source point " + std::to_string(i) + " is not finite";
     if (!c.contains(s.x_m, 1e-3)) {
       double a = 0.0, r = 0.0;
@@ -51,26 +58,108 @@ std::optional<std::string> check_exchange(const Exchange& x, double dt_s) {
              " m, radius " + std::to_string(c.radius_m) + " m)";
     }
   }
-  for (std::size_t i = 0; i < x.queries.size(); ++i)
-    if (!finite3(x.queries[i])) return "query point " + std::to_string(i) + " is not finite";
+  for (std::size_t i = 0; i < n_queries; ++i)
+    if (!finite3(query(i))) return "query point " + std::to_string(i) + " is not finite";
   return std::nullopt;
 }
 
-void pack_header(const Exchange& x, std::int64_t* w) {
-  w[0] = static_cast<std::int64_t>(x.kind);
-  w[1] = static_cast<std::int64_t>(x.sequence);
-  w[2] = x.sim_time_ns;
-  w[3] = x.advance_ns;
-  w[4] = x.aircraft_id;
-  w[5] = static_cast<std::int64_t>(x.sources.size());
-  w[6] = static_cast<std::int64_t>(x.queries.size());
+void pack_header_words(ExchangeKind kind, std::uint64_t sequence, std::int64_t sim_time_ns, std::int64_t advance_ns,
+                       std::uint32_t aircraft_id, std::size_t n_sources, std::size_t n_queries, const SearchCylinder& c,
+                       std::int64_t* w) {
+  w[0] = static_cast<std::int64_t>(kind);
+  w[1] = static_cast<std::int64_t>(sequence);
+  w[2] = sim_time_ns;
+  w[3] = advance_ns;
+  w[4] = aircraft_id;
+  w[5] = static_cast<std::int64_t>(n_sources);
+  w[6] = static_cast<std::int64_t>(n_queries);
   for (std::size_t d = 0; d < 3; ++d) {
-    w[7 + d] = word(x.cylinder.hub_m[d]);
-    w[10 + d] = word(x.cylinder.axis[d]);
+    w[7 + d] = word(c.hub_m[d]);
+    w[10 + d] = word(c.axis[d]);
   }
-  w[13] = word(x.cylinder.radius_m);
-  w[14] = word(x.cylinder.half_height_m);
+  w[13] = word(c.radius_m);
+  w[14] = word(c.half_height_m);
   w[15] = 0;
+}
+
+}  // namespace
+
+std::optional<std::string> check_exchange(const Exchange& x, double dt_s) {
+  return check_points(
+      x.sources.size(), x.queries.size(), x.advance_ns, x.cylinder, dt_s, [&](std::size_t i) -> const SourcePoint& { return x.sources[i]; },
+      [&](std::size_t i) -> const std::array<double, 3>& { return x.queries[i]; });
+}
+
+namespace {
+
+// Whether every point of the float32 form passes the per-point tests of
+// check_points (finite; a source inside the cylinder with the 1 mm
+// tolerance), in one pass without an early exit so that it vectorises: the
+// same expressions on the same doubles as SearchCylinder::contains, so the
+// same answer. When it says no, check_points finds the first failure and
+// names it.
+bool all_points_pass(const WireExchange& x) {
+  const SearchCylinder& c = x.cylinder;
+  constexpr double tol_m = 1e-3;
+  const double h0 = c.hub_m[0], h1 = c.hub_m[1], h2 = c.hub_m[2];
+  const double a0 = c.axis[0], a1 = c.axis[1], a2 = c.axis[2];
+  const double half = c.half_height_m + tol_m;
+  const double rmax = c.radius_m + tol_m;
+  const double rmax2 = rmax * rmax;
+  bool ok = true;
+  const float* f = x.sources.data();
+  for (std::size_t i = 0, n = x.source_count(); i < n; ++i, f += kFloatsPerSource) {
+    const double d0 = static_cast<double>(f[0]) - h0, d1 = static_cast<double>(f[1]) - h1, d2 = static_cast<double>(f[2]) - h2;
+    const double a = d0 * a0 + d1 * a1 + d2 * a2;
+    const double r2 = d0 * d0 + d1 * d1 + d2 * d2 - a * a;
+    // A non-finite position makes a or r2 NaN or infinite: not inside.
+    ok &= std::fabs(a) <= half && r2 <= rmax2 && std::isfinite(f[3]) && std::isfinite(f[4]) && std::isfinite(f[5]);
+  }
+  for (const float q : x.queries) ok &= std::isfinite(q);
+  return ok;
+}
+
+}  // namespace
+
+std::optional<std::string> check_exchange(const WireExchange& x, double dt_s) {
+  const bool points_pass = all_points_pass(x);
+  return check_points(
+      x.source_count(), x.query_count(), x.advance_ns, x.cylinder, dt_s,
+      [&](std::size_t i) {
+        const float* f = x.sources.data() + kFloatsPerSource * i;
+        return SourcePoint{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}};
+      },
+      [&](std::size_t i) {
+        const float* f = x.queries.data() + kFloatsPerQuery * i;
+        return std::array<double, 3>{f[0], f[1], f[2]};
+      },
+      points_pass);
+}
+
+void pack_header(const WireExchange& x, std::int64_t* w) {
+  pack_header_words(x.kind, x.sequence, x.sim_time_ns, x.advance_ns, x.aircraft_id, x.source_count(), x.query_count(), x.cylinder, w);
+}
+
+void widen_points(const std::vector<float>& sources, const std::vector<float>& queries, Exchange& x) {
+  if (sources.size() != kFloatsPerSource * x.sources.size() || queries.size() != kFloatsPerQuery * x.queries.size())
+    throw std::invalid_argument("widen_points: array sizes do not match the exchange's counts");
+  for (std::size_t i = 0; i < x.sources.size(); ++i)
+    for (std::size_t d = 0; d < 3; ++d) {
+      x.sources[i].x_m[d] = sources[kFloatsPerSource * i + d];
+      x.sources[i].f_N[d] = sources[kFloatsPerSource * i + 3 + d];
+    }
+  for (std::size_t i = 0; i < x.queries.size(); ++i)
+    for (std::size_t d = 0; d < 3; ++d) x.queries[i][d] = queries[kFloatsPerQuery * i + d];
+}
+
+void narrow_velocities(const std::vector<std::array<double, 3>>& v, std::vector<float>& out) {
+  out.resize(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t d = 0; d < 3; ++d) out[3 * i + d] = static_cast<float>(v[i][d]);
+}
+
+void pack_header(const Exchange& x, std::int64_t* w) {
+  pack_header_words(x.kind, x.sequence, x.sim_time_ns, x.advance_ns, x.aircraft_id, x.sources.size(), x.queries.size(), x.cylinder, w);
 }
 
 void unpack_header(const std::int64_t* w, Exchange& x) {

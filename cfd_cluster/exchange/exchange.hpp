@@ -2,7 +2,8 @@
 // One coupling exchange as the CFD side carries it, without DDS or MPI: what
 // the bridge takes from a RotorSources sample and hands to the solver's
 // manager, and the reply that becomes a FlowSamples sample; their packing
-// into 64-bit words for the intercommunicator; the checks of a sample
+// for the intercommunicator (headers in 64-bit words, points and
+// velocities in float32) and between the solver ranks (doubles); the checks of a sample
 // before the CFD spends anything on it; and the text files of the coupling
 // study's file exchange.
 
@@ -31,6 +32,26 @@ struct Exchange {
   std::vector<std::array<double, 3>> queries;   // m, CFD frame
 };
 
+// An exchange as it crosses the intercommunicator: Exchange's header and its
+// points in float32, as the RotorSources sample carries them (the flight
+// model rounds them to float32 already), so the bridge copies the sample's
+// two arrays once and sends them from there. The manager widens them to
+// double (`widen_points`): exactly the values the solver got when they
+// travelled as doubles.
+inline constexpr std::size_t kFloatsPerSource = 6;
+inline constexpr std::size_t kFloatsPerQuery = 3;
+struct WireExchange {
+  ExchangeKind kind = ExchangeKind::advance;
+  std::uint64_t sequence = 0;
+  std::int64_t sim_time_ns = 0;
+  std::int64_t advance_ns = 0;
+  std::uint32_t aircraft_id = 0;
+  SearchCylinder cylinder;
+  std::vector<float> sources;  // kFloatsPerSource a point: x, y, z (m), fx, fy, fz (N)
+  std::vector<float> queries;  // kFloatsPerQuery a point: x, y, z (m)
+  std::size_t source_count() const { return sources.size() / kFloatsPerSource; }
+  std::size_t query_count() const { return queries.size() / kFloatsPerQuery; }
+};
 enum class ReplyStatus : std::int64_t { ok = 0, degraded = 1, failed = 2 };
 
 struct Reply {
@@ -50,13 +71,24 @@ struct Reply {
 // of CFD steps of dt_s, every source inside the search cylinder (1 mm
 // tolerance: float32 positions).
 std::optional<std::string> check_exchange(const Exchange& x, double dt_s);
+// The same checks, with the same messages, on the float32 form.
+std::optional<std::string> check_exchange(const WireExchange& x, double dt_s);
 
-// Packing for the intercommunicator (64-bit words; doubles bit for bit).
+// Header packing (64-bit words; doubles bit for bit); the points as
+// doubles (the manager's distribution to the solver ranks).
 inline constexpr std::size_t kExchangeHeaderWords = 16;
 void pack_header(const Exchange& x, std::int64_t* words);
 // Kind, sequence, times, cylinder and counts (sources and queries are
 // resized, not filled).
 void unpack_header(const std::int64_t* words, Exchange& x);
+// The float32 form: the same 16 header words (counts from its arrays).
+void pack_header(const WireExchange& x, std::int64_t* words);
+// Fills x.sources and x.queries (sized by unpack_header) from the float32
+// arrays of the intercommunicator, widened to double.
+void widen_points(const std::vector<float>& sources, const std::vector<float>& queries, Exchange& x);
+// The solver's velocities rounded to float32, 3 a point, as FlowSamples
+// carries them: what the reply's payload is over the intercommunicator.
+void narrow_velocities(const std::vector<std::array<double, 3>>& v, std::vector<float>& out);
 void pack_sources(const Exchange& x, std::vector<double>& out);     // 6 per point
 void unpack_sources(const std::vector<double>& in, Exchange& x);
 void pack_queries(const Exchange& x, std::vector<double>& out);     // 3 per point

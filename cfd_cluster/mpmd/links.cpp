@@ -22,26 +22,51 @@ enum Tag : int {
 // A message (or several) in flight with the storage it was sent from.
 struct Outbox {
   std::vector<std::int64_t> words;
-  std::vector<double> a, b;
+  std::vector<float> velocity;  // a reply's
+  WireExchange exchange;        // an exchange's points, sent from where the bridge put them
   std::string text;
   MPI_Request req[3] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL, MPI_REQUEST_NULL};
-  bool done() {
-    bool all = true;
-    for (MPI_Request& r : req) all = request_done(r) && all;
-    return all;
-  }
+  // One MPI_Testall: one progress call for the three (each MPI_Test of an
+  // incomplete request is one, and Open MPI yields the core in it when
+  // oversubscribed).
+  bool done() { return requests_done(req, 3); }
 };
 
 // Sends and forgets (the storage lives until the sends complete).
+// A finished box's storage is kept for the next message (its arrays keep
+// their capacity), and a finished exchange's arrays go back to the bridge
+// (BridgeLink::spare()).
 class OutQueue {
  public:
   Outbox& add() {
-    m_boxes.push_back(std::make_unique<Outbox>());
+    if (m_free.empty()) {
+      m_boxes.push_back(std::make_unique<Outbox>());
+    } else {
+      m_boxes.push_back(std::move(m_free.back()));
+      m_free.pop_back();
+    }
     return *m_boxes.back();
   }
   bool progress() {
-    while (!m_boxes.empty() && m_boxes.front()->done()) m_boxes.pop_front();
+    while (!m_boxes.empty() && m_boxes.front()->done()) {
+      std::unique_ptr<Outbox> b = std::move(m_boxes.front());
+      m_boxes.pop_front();
+      if (b->exchange.sources.capacity() > 0 && m_spare.size() < 4) m_spare.push_back(std::move(b->exchange));
+      b->exchange = WireExchange{};
+      if (m_free.size() < 4) m_free.push_back(std::move(b));
+    }
     return m_boxes.empty();
+  }
+  // An exchange whose arrays have left (emptied, capacity kept), or a new one.
+  WireExchange spare() {
+    WireExchange x;
+    if (!m_spare.empty()) {
+      x = std::move(m_spare.back());
+      m_spare.pop_back();
+      x.sources.clear();
+      x.queries.clear();
+    }
+    return x;
   }
   void cancel() {
     for (auto& b : m_boxes)
@@ -55,6 +80,8 @@ class OutQueue {
 
  private:
   std::deque<std::unique_ptr<Outbox>> m_boxes;
+  std::vector<std::unique_ptr<Outbox>> m_free;
+  std::vector<WireExchange> m_spare;
 };
 
 class IntercommLink final : public ManagerLink {
@@ -74,17 +101,15 @@ class IntercommLink final : public ManagerLink {
         out = std::move(m_x);
         return true;
       }
-      m_sources.resize(6 * m_x.sources.size());
-      m_queries.resize(3 * m_x.queries.size());
-      MPI_Irecv(m_sources.data(), static_cast<int>(m_sources.size()), MPI_DOUBLE, 0, kTagSources, m_inter, &m_req[0]);
-      MPI_Irecv(m_queries.data(), static_cast<int>(m_queries.size()), MPI_DOUBLE, 0, kTagQueries, m_inter, &m_req[1]);
+      m_sources.resize(kFloatsPerSource * m_x.sources.size());
+      m_queries.resize(kFloatsPerQuery * m_x.queries.size());
+      MPI_Irecv(m_sources.data(), static_cast<int>(m_sources.size()), MPI_FLOAT, 0, kTagSources, m_inter, &m_req[0]);
+      MPI_Irecv(m_queries.data(), static_cast<int>(m_queries.size()), MPI_FLOAT, 0, kTagQueries, m_inter, &m_req[1]);
       m_stage = 2;
     }
     if (m_stage == 2) {
-      const bool a = request_done(m_req[0]), b = request_done(m_req[1]);
-      if (!(a && b)) return false;
-      unpack_sources(m_sources, m_x);
-      unpack_queries(m_queries, m_x);
+      if (!requests_done(m_req, 2)) return false;
+      widen_points(m_sources, m_queries, m_x);
       m_stage = 0;
       out = std::move(m_x);
       return true;
@@ -95,12 +120,10 @@ class IntercommLink final : public ManagerLink {
     Outbox& o = m_out.add();
     o.words.resize(kReplyHeaderWords);
     pack_reply_header(r, o.words.data());
-    o.a.resize(3 * r.velocity_mps.size());
-    for (std::size_t i = 0; i < r.velocity_mps.size(); ++i)
-      for (std::size_t d = 0; d < 3; ++d) o.a[3 * i + d] = r.velocity_mps[i][d];
+    narrow_velocities(r.velocity_mps, o.velocity);
     o.text = r.reason;
     MPI_Isend(o.words.data(), static_cast<int>(o.words.size()), MPI_INT64_T, 0, kTagReplyHeader, m_inter, &o.req[0]);
-    MPI_Isend(o.a.data(), static_cast<int>(o.a.size()), MPI_DOUBLE, 0, kTagReplyVelocity, m_inter, &o.req[1]);
+    MPI_Isend(o.velocity.data(), static_cast<int>(o.velocity.size()), MPI_FLOAT, 0, kTagReplyVelocity, m_inter, &o.req[1]);
     MPI_Isend(o.text.data(), static_cast<int>(o.text.size()), MPI_CHAR, 0, kTagReplyReason, m_inter, &o.req[2]);
   }
   bool sent() override { return m_out.progress(); }
@@ -116,7 +139,7 @@ class IntercommLink final : public ManagerLink {
  private:
   MPI_Comm m_inter;
   std::vector<std::int64_t> m_header;
-  std::vector<double> m_sources, m_queries;
+  std::vector<float> m_sources, m_queries;
   MPI_Request m_req[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
   int m_stage = 0;
   Exchange m_x;
@@ -157,6 +180,12 @@ bool request_done(MPI_Request& r) {
   return done != 0;
 }
 
+bool requests_done(MPI_Request* r, int n) {
+  int done = 0;
+  MPI_Testall(n, r, &done, MPI_STATUSES_IGNORE);
+  return done != 0;
+}
+
 std::unique_ptr<ManagerLink> make_intercomm_link(MPI_Comm inter) { return std::make_unique<IntercommLink>(inter); }
 std::unique_ptr<ManagerLink> make_file_link(const std::filesystem::path& dir) { return std::make_unique<FileLink>(dir); }
 
@@ -170,22 +199,24 @@ BridgeLink::BridgeLink(MPI_Comm inter) : m_inter(inter), m_out(std::make_unique<
 
 BridgeLink::~BridgeLink() = default;
 
-void BridgeLink::send(const Exchange& x) {
+void BridgeLink::send(WireExchange&& x) {
   Outbox& o = m_out->queue.add();
   o.words.resize(kExchangeHeaderWords);
   pack_header(x, o.words.data());
   MPI_Isend(o.words.data(), static_cast<int>(o.words.size()), MPI_INT64_T, 0, kTagHeader, m_inter, &o.req[0]);
   if (x.kind == ExchangeKind::stop) return;
-  pack_sources(x, o.a);
-  pack_queries(x, o.b);
-  MPI_Isend(o.a.data(), static_cast<int>(o.a.size()), MPI_DOUBLE, 0, kTagSources, m_inter, &o.req[1]);
-  MPI_Isend(o.b.data(), static_cast<int>(o.b.size()), MPI_DOUBLE, 0, kTagQueries, m_inter, &o.req[2]);
+  o.exchange = std::move(x);
+  const WireExchange& e = o.exchange;
+  MPI_Isend(e.sources.data(), static_cast<int>(e.sources.size()), MPI_FLOAT, 0, kTagSources, m_inter, &o.req[1]);
+  MPI_Isend(e.queries.data(), static_cast<int>(e.queries.size()), MPI_FLOAT, 0, kTagQueries, m_inter, &o.req[2]);
   ++m_in_flight;
 }
 
+WireExchange BridgeLink::spare() { return m_out->queue.spare(); }
+
 bool BridgeLink::sends_done() { return m_out->queue.progress(); }
 
-std::optional<Reply> BridgeLink::poll() {
+std::optional<BridgeReply> BridgeLink::poll() {
   sends_done();
   if (m_in_flight == 0) return std::nullopt;
   if (m_stage == 0) {
@@ -194,16 +225,14 @@ std::optional<Reply> BridgeLink::poll() {
   }
   if (m_stage == 1) {
     if (!request_done(m_req[0])) return std::nullopt;
-    unpack_reply_header(m_header.data(), m_reply);
-    m_velocity.resize(3 * m_reply.velocity_mps.size());
-    MPI_Irecv(m_velocity.data(), static_cast<int>(m_velocity.size()), MPI_DOUBLE, 0, kTagReplyVelocity, m_inter, &m_req[0]);
-    MPI_Irecv(m_reply.reason.data(), static_cast<int>(m_reply.reason.size()), MPI_CHAR, 0, kTagReplyReason, m_inter, &m_req[1]);
+    unpack_reply_header(m_header.data(), m_reply.reply);
+    m_reply.velocity.resize(3 * m_reply.reply.velocity_mps.size());
+    m_reply.reply.velocity_mps.clear();
+    MPI_Irecv(m_reply.velocity.data(), static_cast<int>(m_reply.velocity.size()), MPI_FLOAT, 0, kTagReplyVelocity, m_inter, &m_req[0]);
+    MPI_Irecv(m_reply.reply.reason.data(), static_cast<int>(m_reply.reply.reason.size()), MPI_CHAR, 0, kTagReplyReason, m_inter, &m_req[1]);
     m_stage = 2;
   }
-  const bool a = request_done(m_req[0]), b = request_done(m_req[1]);
-  if (!(a && b)) return std::nullopt;
-  for (std::size_t i = 0; i < m_reply.velocity_mps.size(); ++i)
-    for (std::size_t d = 0; d < 3; ++d) m_reply.velocity_mps[i][d] = m_velocity[3 * i + d];
+  if (!requests_done(m_req, 2)) return std::nullopt;
   m_stage = 0;
   --m_in_flight;
   return std::move(m_reply);

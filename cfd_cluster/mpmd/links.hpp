@@ -6,8 +6,9 @@
 //
 // Over the intercommunicator (the MPMD job) each message is a fixed header
 // of 64-bit words followed by its payload (exchange/exchange.hpp): tags 1-3 carry an
-// exchange (header, sources, queries), 4-6 a reply (header, velocities,
-// reason), 7-8 the solver's final report (length, JSON text). Over files
+// exchange (header, sources and queries in float32, as RotorSources carries
+// them), 4-6 a reply (header, velocities in float32, as FlowSamples carries
+// them, reason), 7-8 the solver's final report (length, JSON text). Over files
 // (the coupling study's baseline) each exchange and reply is a text file in
 // a folder.
 
@@ -25,6 +26,8 @@ namespace pilcfd::cfd {
 
 // MPI_Test: true once `r` is complete (or null); never waits.
 bool request_done(MPI_Request& r);
+// MPI_Testall: true once all `n` are complete (or null); one progress call.
+bool requests_done(MPI_Request* r, int n);
 
 // The manager's end: exchanges in, replies out.
 class ManagerLink {
@@ -50,6 +53,13 @@ std::unique_ptr<ManagerLink> make_intercomm_link(MPI_Comm inter);
 // appear, writes reply_file(dir, k) and dir/final.json.
 std::unique_ptr<ManagerLink> make_file_link(const std::filesystem::path& dir);
 
+// A reply as the bridge receives it: everything but the velocities in
+// `reply` (its velocity_mps empty), the velocities in float32, 3 a query.
+struct BridgeReply {
+  Reply reply;
+  std::vector<float> velocity;
+};
+
 // The bridge's end over the intercommunicator.
 class BridgeLink {
  public:
@@ -58,11 +68,15 @@ class BridgeLink {
   BridgeLink(const BridgeLink&) = delete;
   BridgeLink& operator=(const BridgeLink&) = delete;
 
-  // Queues an exchange (a stop exchange ends the solver's loop).
-  void send(const Exchange& x);
+  // Queues an exchange (a stop exchange ends the solver's loop); its arrays
+  // are sent from where they are, and come back through spare() once gone.
+  void send(WireExchange&& x);
+  // An exchange to fill: one whose arrays have left (emptied, their
+  // capacity kept), or a new one.
+  WireExchange spare();
   // Progresses the sends and the receive of the next reply; returns a reply
   // when one has arrived complete. Replies come in the order of the exchanges.
-  std::optional<Reply> poll();
+  std::optional<BridgeReply> poll();
   // Progresses the sends and the receive of the final report.
   std::optional<std::string> poll_final();
   // Exchanges sent and not yet answered.
@@ -80,9 +94,8 @@ class BridgeLink {
   // Reply being received: 0 none posted, 1 header, 2 payload.
   int m_stage = 0;
   std::vector<std::int64_t> m_header;
-  std::vector<double> m_velocity;
   MPI_Request m_req[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
-  Reply m_reply;
+  BridgeReply m_reply;
   int m_final_stage = 0;
   std::int64_t m_final_length = 0;
   std::string m_final;

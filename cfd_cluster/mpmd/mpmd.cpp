@@ -1,5 +1,7 @@
 #include "mpmd/mpmd.hpp"
 
+#include <dlfcn.h>
+
 #include <stdexcept>
 #include <vector>
 
@@ -26,6 +28,19 @@ MpmdWorld join_mpmd(MPI_Comm world) {
   MPI_Comm_split(world, w.app, rank, &w.local);
   if (peer_leader >= 0) MPI_Intercomm_create(w.local, 0, world, peer_leader, 77, &w.inter);
   return w;
+}
+
+NoYieldWhenIdle::NoYieldWhenIdle() {
+  // Open MPI's OPAL call (opal/runtime/opal_progress.h); dlsym, so that the
+  // bridge builds and runs on any MPI.
+  if (void* f = dlsym(RTLD_DEFAULT, "opal_progress_set_yield_when_idle")) {
+    m_set = reinterpret_cast<bool (*)(bool)>(f);
+    m_before = m_set(false);
+  }
+}
+
+NoYieldWhenIdle::~NoYieldWhenIdle() {
+  if (m_set) m_set(m_before);
 }
 
 void leave_mpmd(MpmdWorld& w) {

@@ -22,4 +22,28 @@ struct MpmdWorld {
 MpmdWorld join_mpmd(MPI_Comm world);
 void leave_mpmd(MpmdWorld& w);
 
+// Open MPI, in a job with more processes than cores (mpirun
+// --oversubscribe), yields the core (sched_yield) in every progress call
+// that finds nothing to do: right for a process spinning in a blocking
+// call, a context switch for nothing in one that polls non-blocking
+// requests between sleeps, as the bridge does. While this lives, such
+// progress calls do not yield (Open MPI's opal_progress_set_yield_when_idle,
+// looked up at run time); the setting before it comes back at its end.
+// Another MPI, or an Open MPI without the call: nothing changes (active()
+// is false).
+class NoYieldWhenIdle {
+ public:
+  NoYieldWhenIdle();
+  ~NoYieldWhenIdle();
+  NoYieldWhenIdle(const NoYieldWhenIdle&) = delete;
+  NoYieldWhenIdle& operator=(const NoYieldWhenIdle&) = delete;
+  bool active() const { return m_set != nullptr; }
+  // Whether progress calls yielded before.
+  bool yielded_before() const { return m_before; }
+
+ private:
+  bool (*m_set)(bool) = nullptr;
+  bool m_before = false;
+};
+
 }  // namespace pilcfd::cfd

@@ -3,9 +3,12 @@
 // search cylinder.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "exchange/exchange.hpp"
 
@@ -147,6 +150,112 @@ TEST(Exchange, ChecksRefuseWhatTheCfdCannotRun) {
   e = x;
   e.queries.resize(300'000);
   refused(e, "too many query points");
+}
+
+namespace {
+
+// The float32 form of `x` (its points rounded, as RotorSources carries them)
+// and the double form the solver got from it when the points travelled as
+// doubles.
+WireExchange wire_of(const Exchange& x) {
+  WireExchange w;
+  w.kind = x.kind;
+  w.sequence = x.sequence;
+  w.sim_time_ns = x.sim_time_ns;
+  w.advance_ns = x.advance_ns;
+  w.aircraft_id = x.aircraft_id;
+  w.cylinder = x.cylinder;
+  for (const SourcePoint& p : x.sources)
+    for (const auto* v : {&p.x_m, &p.f_N})
+      for (double c : *v) w.sources.push_back(static_cast<float>(c));
+  for (const auto& q : x.queries)
+    for (double c : q) w.queries.push_back(static_cast<float>(c));
+  return w;
+}
+Exchange widened(const WireExchange& w) {
+  Exchange x;
+  std::vector<std::int64_t> words(kExchangeHeaderWords);
+  pack_header(w, words.data());
+  unpack_header(words.data(), x);
+  widen_points(w.sources, w.queries, x);
+  return x;
+}
+
+}  // namespace
+
+// The intercommunicator's float32 form: the same header words, the same
+// checks with the same messages, and widened back exactly the values the
+// double form carried (so the solver's input, and every coupled flight, is
+// unchanged); velocities narrowed as FlowSamples' float32 rounds them.
+TEST(Exchange, Float32FormPacksAndChecksAsTheDoubleForm) {
+  const double dt = 0.02;
+  const WireExchange w = wire_of(sample_exchange());
+  ASSERT_EQ(w.source_count(), 300u);
+  ASSERT_EQ(w.query_count(), 40u);
+  const Exchange x = widened(w);
+  std::vector<std::int64_t> a(kExchangeHeaderWords), b(kExchangeHeaderWords);
+  pack_header(w, a.data());
+  pack_header(x, b.data());
+  EXPECT_EQ(a, b);
+  ASSERT_EQ(x.sources.size(), 300u);
+  for (std::size_t i = 0; i < 300; ++i)
+    for (std::size_t d = 0; d < 3; ++d) {
+      ASSERT_TRUE(same_bits(x.sources[i].x_m[d], static_cast<double>(w.sources[6 * i + d])));
+      ASSERT_TRUE(same_bits(x.sources[i].f_N[d], static_cast<double>(w.sources[6 * i + 3 + d])));
+    }
+  for (std::size_t i = 0; i < 40; ++i)
+    for (std::size_t d = 0; d < 3; ++d) ASSERT_TRUE(same_bits(x.queries[i][d], static_cast<double>(w.queries[3 * i + d])));
+  EXPECT_FALSE(check_exchange(w, dt));
+  // Each refusal of ChecksRefuseWhatTheCfdCannotRun, on both forms.
+  auto same_refusal = [&](WireExchange e, const std::string& says) {
+    const auto from_wire = check_exchange(e, dt);
+    const auto from_double = check_exchange(widened(e), dt);
+    ASSERT_TRUE(from_wire.has_value()) << says;
+    ASSERT_TRUE(from_double.has_value()) << says;
+    EXPECT_EQ(*from_wire, *from_double);
+    EXPECT_NE(from_wire->find(says), std::string::npos) << *from_wire;
+  };
+  WireExchange e = w;
+  e.advance_ns = 30'000'000;
+  same_refusal(e, "not a whole number");
+  e = w;
+  e.sources[6 * 17 + 2] = static_cast<float>(w.cylinder.hub_m[2] + w.cylinder.half_height_m + 0.01);
+  same_refusal(e, "source point 17 lies outside the search cylinder");
+  // At the radius: inside the 1 mm tolerance on both forms, and 3 mm out
+  // refused by both with the same message.
+  e = w;
+  e.sources[6 * 21 + 0] = static_cast<float>(w.cylinder.hub_m[0] + w.cylinder.radius_m + 0.0005);
+  e.sources[6 * 21 + 1] = static_cast<float>(w.cylinder.hub_m[1]);
+  EXPECT_FALSE(check_exchange(e, dt));
+  EXPECT_FALSE(check_exchange(widened(e), dt));
+  e.sources[6 * 21 + 0] = static_cast<float>(w.cylinder.hub_m[0] + w.cylinder.radius_m + 0.003);
+  same_refusal(e, "source point 21 lies outside the search cylinder");
+  e = w;
+  e.sources[6 * 3 + 0] = std::numeric_limits<float>::infinity();
+  same_refusal(e, "source point 3 is not finite");
+  e = w;
+  e.sources[6 * 3 + 4] = std::nanf("");
+  same_refusal(e, "source point 3 is not finite");
+  e = w;
+  e.queries[3 * 5] = std::numeric_limits<float>::infinity();
+  same_refusal(e, "query point 5 is not finite");
+  e = w;
+  e.cylinder.axis = {0.0, 0.1, 1.0};
+  same_refusal(e, "not a unit vector");
+  e = w;
+  e.queries.resize(3 * 300'000);
+  same_refusal(e, "too many query points");
+  // Arrays that do not match the header's counts are refused, not read past.
+  Exchange short_of = x;
+  EXPECT_THROW(widen_points(std::vector<float>(6 * 299), w.queries, short_of), std::invalid_argument);
+
+  const std::vector<std::array<double, 3>> v = {{1.0 / 7.0, -2.5, 1e-40}, {3.0e38, 0.1, -0.0}};
+  std::vector<float> n;
+  narrow_velocities(v, n);
+  ASSERT_EQ(n.size(), 6u);
+  for (std::size_t i = 0; i < 2; ++i)
+    for (std::size_t d = 0; d < 3; ++d) EXPECT_EQ(n[3 * i + d], static_cast<float>(v[i][d]));
+  EXPECT_TRUE(std::signbit(n[5]));
 }
 
 TEST(Cylinder, ContainsAndBoundsFollowTheAxis) {

@@ -5,11 +5,13 @@
 // results back; then the same through the project's own code
 // (cfd_cluster/mpmd/: join_mpmd, BridgeLink and the manager's
 // intercommunicator link carrying an exchange, its reply, the stop and the
-// final report). Run with 1 + 2 processes.
+// final report; the points and velocities in float32, as DDS carries them).
+// Run with 1 + 2 processes.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -98,17 +100,24 @@ TEST(Mpmd, JoinMpmdAndItsLinksCarryAnExchangeItsReplyAndTheFinalReport) {
   MPI_Comm_rank(w.local, &local_rank);
   EXPECT_EQ(local_size, w.app == 0 ? 1 : 2);
 
-  Exchange x;
+  // The exchange as the bridge holds it (the RotorSources sample's float32
+  // arrays); the cylinder travels as doubles, bit for bit.
+  WireExchange x;
   x.sequence = 7;
   x.sim_time_ns = 280'000'000;
   x.advance_ns = 40'000'000;
   x.aircraft_id = 3;
-  x.cylinder.hub_m = {1.0, 2.0, 3.0};
+  x.cylinder.hub_m = {1.0, 2.0, 1.0 / 3.0};
   x.cylinder.radius_m = 9.5;
   x.cylinder.half_height_m = 1.25;
-  x.sources = {{{1.0, 2.0, 3.1}, {0.0, 0.0, -1.0 / 3.0}}, {{1.5, 2.0, 2.9}, {1e-300, -0.0, 7.0}}};
-  x.queries = {{0.1, 0.2, 0.3}, {-4.0, 5.0, 6.0}, {7.0, 8.0, 9.0}};
+  x.sources = {1.0f, 2.0f, 3.1f, 0.0f, 0.0f, -1.0f / 3.0f, 1.5f, 2.0f, 2.9f, 1e-30f, -0.0f, 7.0f};
+  x.queries = {0.1f, 0.2f, 0.3f, -4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 9.0f};
+  const WireExchange sent = x;
+  // The solver's velocities (double); the bridge gets them rounded to float32.
   const std::vector<std::array<double, 3>> velocity = {{1.0, -2.0, 0.1}, {0.0, 0.0, 0.0}, {3.0, 1.0 / 7.0, -9.0}};
+  std::vector<float> velocity_f32;
+  for (const auto& v : velocity)
+    for (double c : v) velocity_f32.push_back(static_cast<float>(c));
   // Every call is non-blocking: poll with a sleep, at most 20 s.
   auto until = [](auto&& done) {
     const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -120,20 +129,30 @@ TEST(Mpmd, JoinMpmdAndItsLinksCarryAnExchangeItsReplyAndTheFinalReport) {
   };
   if (w.app == 0) {
     BridgeLink bridge(w.inter);
-    bridge.send(x);
+    const float* sent_from = x.sources.data();
+    bridge.send(std::move(x));
     EXPECT_EQ(bridge.in_flight(), 1u);
-    std::optional<Reply> r;
+    std::optional<BridgeReply> r;
     ASSERT_TRUE(until([&] { return (r = bridge.poll()).has_value(); }));
     EXPECT_EQ(bridge.in_flight(), 0u);
-    EXPECT_EQ(r->sequence, 7u);
-    EXPECT_EQ(r->status, ReplyStatus::degraded);
-    EXPECT_EQ(r->cfd_time_ns, 320'000'000);
-    EXPECT_EQ(r->steps, 1);
-    EXPECT_EQ(r->reason, "one query point outside");
-    EXPECT_EQ(r->velocity_mps, velocity);
-    Exchange stop;
+    EXPECT_EQ(r->reply.sequence, 7u);
+    EXPECT_EQ(r->reply.status, ReplyStatus::degraded);
+    EXPECT_EQ(r->reply.cfd_time_ns, 320'000'000);
+    EXPECT_EQ(r->reply.steps, 1);
+    EXPECT_EQ(r->reply.reason, "one query point outside");
+    EXPECT_TRUE(r->reply.velocity_mps.empty());
+    EXPECT_EQ(r->velocity, velocity_f32);
+    // Once the sends are done the exchange's arrays come back for the next
+    // sample: emptied, the same storage (nothing allocated per exchange).
+    ASSERT_TRUE(until([&] { return bridge.sends_done(); }));
+    WireExchange again = bridge.spare();
+    EXPECT_TRUE(again.sources.empty());
+    EXPECT_EQ(again.sources.data(), sent_from);
+    EXPECT_GE(again.sources.capacity(), sent.sources.size());
+    EXPECT_EQ(bridge.spare().sources.capacity(), 0u);  // one was in flight: the next is new
+    WireExchange stop;
     stop.kind = ExchangeKind::stop;
-    bridge.send(stop);
+    bridge.send(std::move(stop));
     std::optional<std::string> final_report;
     ASSERT_TRUE(until([&] { return (final_report = bridge.poll_final()).has_value(); }));
     EXPECT_EQ(*final_report, "{\"exchanges\": 1}");
@@ -151,12 +170,18 @@ TEST(Mpmd, JoinMpmdAndItsLinksCarryAnExchangeItsReplyAndTheFinalReport) {
     EXPECT_EQ(got.aircraft_id, x.aircraft_id);
     EXPECT_EQ(got.cylinder.hub_m, x.cylinder.hub_m);
     EXPECT_EQ(got.cylinder.radius_m, x.cylinder.radius_m);
-    ASSERT_EQ(got.sources.size(), x.sources.size());
-    for (std::size_t i = 0; i < x.sources.size(); ++i) {
-      EXPECT_EQ(got.sources[i].x_m, x.sources[i].x_m) << i;
-      EXPECT_EQ(got.sources[i].f_N, x.sources[i].f_N) << i;
-    }
-    EXPECT_EQ(got.queries, x.queries);
+    // Widened to double: exactly the float32 values.
+    ASSERT_EQ(got.sources.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i)
+      for (std::size_t d = 0; d < 3; ++d) {
+        EXPECT_EQ(got.sources[i].x_m[d], static_cast<double>(x.sources[6 * i + d])) << i;
+        EXPECT_EQ(got.sources[i].f_N[d], static_cast<double>(x.sources[6 * i + 3 + d])) << i;
+      }
+    EXPECT_EQ(got.sources[0].f_N[2], static_cast<double>(-1.0f / 3.0f));
+    EXPECT_TRUE(std::signbit(got.sources[1].f_N[1]));
+    ASSERT_EQ(got.queries.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t d = 0; d < 3; ++d) EXPECT_EQ(got.queries[i][d], static_cast<double>(x.queries[3 * i + d])) << i;
     Reply r;
     r.sequence = got.sequence;
     r.status = ReplyStatus::degraded;
