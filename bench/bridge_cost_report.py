@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""The table of bench/bridge_cost.sh: CPU seconds per process per simulated
+second, each variant against the base, from the runs' summary.json files.
+
+    bridge_cost_report.py RUNS ROUNDS SHORT_S LONG_S OUT.json base VARIANT...
+
+RUNS holds <variant>-<short|long>-<round>/summary.json. mpirun's own CPU is
+the launcher's figure for the CFD child (its rusage with every process it
+waited for) less the bridge's and the ranks' own. Exit status 1 when a run
+did not pass or a flight differs from the base's.
+"""
+import json
+import math
+import pathlib
+import sys
+
+
+def load(runs, variant, length, r):
+    d = runs / f"{variant}-{length}-{r}"
+    s = json.loads((d / "summary.json").read_text())
+    cpu = dict(s["process_cpu_s"])
+    with_ranks = s["launcher"]["cfd"]["cpu_s_with_ranks"]
+    cfd_own = sum(v for k, v in cpu.items() if k.startswith("pilcfd-cfd-"))
+    cpu["mpirun"] = with_ranks - cfd_own
+    cpu.pop("pilcfd-monitor", None)
+    # The flight without its wall-time column(s): what must not move.
+    rows = (d / "timeseries.csv").read_text().splitlines()
+    keep = [i for i, name in enumerate(rows[0].split(",")) if not name.endswith("wall_s")]
+    ts = [[row.split(",")[i] for i in keep] for row in rows]
+    return cpu, ts, bool(s.get("passed", False)), float(s.get("wall_time_s", float("nan")))
+
+
+def stats(xs):
+    m = sum(xs) / len(xs)
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else 0.0
+    return m, sd
+
+
+def main():
+    runs = pathlib.Path(sys.argv[1])
+    rounds, short_s, long_s = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+    out = pathlib.Path(sys.argv[5])
+    variants = sys.argv[6:] or ["base", "new"]
+    if variants[0] != "base":
+        sys.exit("bridge_cost_report.py: the first variant must be base")
+    seconds = {"short": short_s, "long": long_s}
+    data = {(v, n, r): load(runs, v, n, r) for v in variants for n in seconds for r in range(1, rounds + 1)}
+    all_passed = all(x[2] for x in data.values())
+    identical = {n: all(data[(v, n, r)][1] == data[("base", n, 1)][1] for v in variants for r in range(1, rounds + 1))
+                 for n in seconds}
+    procs = sorted(data[("base", "short", 1)][0].keys(), key=lambda k: (k != "pilcfd-sim", k != "pilcfd-cfd-bridge", k))
+    result = {"rounds": rounds, "variants": variants, "simulated_s": seconds, "identical_flights": identical,
+              "all_passed": all_passed, "percent_of_a_core_per_simulated_s": {}, "wall_s": {}}
+    labels = {"short": f"{short_s:g} s run", "long": f"{long_s:g} s run", "steady": "steady state"}
+    print(f"CPU per process, % of one core per simulated second, mean +- sd over {rounds} rounds "
+          f"(getrusage user + system; runs include start-up; steady state = ({long_s:g} s run - {short_s:g} s run) / {long_s - short_s:g} s)")
+    header = f"{'process':<20} {'case':<14}" + "".join(f" {v:>15}" for v in variants) + "".join(f" {v + '/base':>9}" for v in variants[1:])
+    print(header)
+    print("-" * len(header))
+    for p in procs:
+        result["percent_of_a_core_per_simulated_s"][p] = {}
+        for case in ("short", "long", "steady"):
+            per = {}
+            for v in variants:
+                xs = []
+                for r in range(1, rounds + 1):
+                    if case == "steady":
+                        x = (data[(v, "long", r)][0][p] - data[(v, "short", r)][0][p]) / (long_s - short_s)
+                    else:
+                        x = data[(v, case, r)][0][p] / seconds[case]
+                    xs.append(100.0 * x)
+                per[v] = stats(xs)
+            ratios = {v: per[v][0] / per["base"][0] if per["base"][0] > 0 else float("nan") for v in variants[1:]}
+            print(f"{p:<20} {labels[case]:<14}" + "".join(f" {per[v][0]:8.2f} +-{per[v][1]:5.2f}" for v in variants)
+                  + "".join(f" {ratios[v]:9.3f}" for v in variants[1:]))
+            result["percent_of_a_core_per_simulated_s"][p][case] = {
+                **{v: {"mean": per[v][0], "sd": per[v][1]} for v in variants},
+                **{f"{v}_over_base": ratios[v] for v in variants[1:]}}
+    for v in variants:
+        result["wall_s"][v] = {n: stats([data[(v, n, r)][3] for r in range(1, rounds + 1)])[0] for n in seconds}
+    print("\nwall seconds per run (mean; the machine's load moves these): "
+          + "; ".join(f"{v} {result['wall_s'][v]['short']:.1f} / {result['wall_s'][v]['long']:.1f}" for v in variants))
+    b = result["percent_of_a_core_per_simulated_s"]["pilcfd-cfd-bridge"]
+    for v in variants[1:]:
+        print(f"bridge {v} / base: steady state {b['steady'][f'{v}_over_base']:.3f}, {long_s:g} s run "
+              f"{b['long'][f'{v}_over_base']:.3f}, {short_s:g} s run {b['short'][f'{v}_over_base']:.3f}")
+    print(f"every flight (timeseries.csv less its wall-time column) the same as base round 1's: "
+          f"{short_s:g} s {identical['short']}, {long_s:g} s {identical['long']}; all runs passed: {all_passed}")
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(f"-> {out}")
+    return 0 if all_passed and all(identical.values()) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
