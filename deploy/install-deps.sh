@@ -7,8 +7,9 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
-  # DDS (C API) and its IDL compiler
-  cyclonedds-dev cyclonedds-tools
+  # DDS (C API) and its IDL compiler; iceoryx: the RouDi daemon (iox-roudi) of
+  # Cyclone's opt-in shared-memory transport (deploy/cyclonedds/, docs/deploy.md)
+  cyclonedds-dev cyclonedds-tools iceoryx
   # MPI and the numerics stack
   libopenmpi-dev openmpi-bin libeigen3-dev libnanoflann-dev libhypre-dev
   libhdf5-dev
