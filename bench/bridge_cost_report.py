@@ -46,8 +46,9 @@ def main():
     seconds = {"short": short_s, "long": long_s}
     data = {(v, n, r): load(runs, v, n, r) for v in variants for n in seconds for r in range(1, rounds + 1)}
     all_passed = all(x[2] for x in data.values())
-    identical = {n: all(data[(v, n, r)][1] == data[("base", n, 1)][1] for v in variants for r in range(1, rounds + 1))
-                 for n in seconds}
+    differing = [f"{v}-{n}-{r}" for v in variants for n in seconds for r in range(1, rounds + 1)
+                 if data[(v, n, r)][1] != data[("base", n, 1)][1]]
+    identical = {n: not any(d.split("-")[1] == n for d in differing) for n in seconds}
     procs = sorted(data[("base", "short", 1)][0].keys(), key=lambda k: (k != "pilcfd-sim", k != "pilcfd-cfd-bridge", k))
     result = {"rounds": rounds, "variants": variants, "simulated_s": seconds, "identical_flights": identical,
               "all_passed": all_passed, "percent_of_a_core_per_simulated_s": {}, "wall_s": {}}
@@ -86,6 +87,9 @@ def main():
               f"{b['long'][f'{v}_over_base']:.3f}, {short_s:g} s run {b['short'][f'{v}_over_base']:.3f}")
     print(f"every flight (timeseries.csv less its wall-time column) the same as base round 1's: "
           f"{short_s:g} s {identical['short']}, {long_s:g} s {identical['long']}; all runs passed: {all_passed}")
+    if differing:
+        print("flights that differ from base round 1's: " + ", ".join(differing) + " (their sim.log and cfd/cfd_bridge.json say how)")
+    result["differing_flights"] = differing
     out.write_text(json.dumps(result, indent=2) + "\n")
     print(f"-> {out}")
     return 0 if all_passed and all(identical.values()) else 1

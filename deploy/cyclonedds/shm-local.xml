@@ -14,7 +14,10 @@
   process elsewhere, or one without it, over UDP as loopback.xml does. The
   RotorSources, FlowSamples and other topics' QoS (keep-last history,
   volatile or transient-local durability, the default partition) qualify.
-  Figures: docs/deploy.md, "The bridge's own cost".
+  Not for runs that must fly the same each time: a sample written right
+  after discovery, before the shared-memory connection is set up through
+  RouDi, can be lost (seen once in 12 lockstep runs: the first
+  RotorSources). Figures: docs/deploy.md, "The bridge's own cost".
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
