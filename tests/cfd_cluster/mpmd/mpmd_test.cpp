@@ -89,6 +89,25 @@ TEST(Mpmd, SourcesGoOutThroughTheIntercommunicatorAndResultsComeBack) {
   MPI_Comm_free(&local);
 }
 
+// The bridge's progress calls do not yield while the guard lives; the
+// setting before it comes back at its end (Open MPI; nothing on another MPI).
+TEST(Mpmd, NoYieldWhenIdleTurnsTheYieldOffAndBack) {
+  using pilcfd::cfd::NoYieldWhenIdle;
+  bool before = false;
+  {
+    const NoYieldWhenIdle outer;
+#ifdef OPEN_MPI
+    ASSERT_TRUE(outer.active()) << "Open MPI without opal_progress_set_yield_when_idle";
+#endif
+    if (!outer.active()) GTEST_SKIP() << "this MPI has no yield-when-idle setting";
+    before = outer.yielded_before();
+    const NoYieldWhenIdle inner;
+    EXPECT_FALSE(inner.yielded_before());  // off while the outer one lives
+  }
+  const NoYieldWhenIdle again;
+  EXPECT_EQ(again.yielded_before(), before);  // restored
+}
+
 TEST(Mpmd, JoinMpmdAndItsLinksCarryAnExchangeItsReplyAndTheFinalReport) {
   using namespace pilcfd::cfd;
   MpmdWorld w = join_mpmd(MPI_COMM_WORLD);
