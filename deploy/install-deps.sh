@@ -8,8 +8,9 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # DDS (C API) and its IDL compiler; openssl makes the lab's DDS Security CA, identities and
-  # signed documents (deploy/security/make-lab-ca.sh)
-  cyclonedds-dev cyclonedds-tools openssl
+  # signed documents (deploy/security/make-lab-ca.sh); iceoryx: the RouDi daemon (iox-roudi) of
+  # Cyclone's opt-in shared-memory transport (deploy/cyclonedds/, docs/deploy.md)
+  cyclonedds-dev cyclonedds-tools openssl iceoryx
   # MPI and the numerics stack
   libopenmpi-dev openmpi-bin libeigen3-dev libnanoflann-dev libhypre-dev
   libhdf5-dev
