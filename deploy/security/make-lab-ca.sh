@@ -12,6 +12,8 @@
 #   OUT_DIR/security-<role>.xml       the <Security> element of Cyclone's configuration for
 #                                     the role (security-fragment.sh), for
 #                                     PILCFD_LAB_SECURITY_XML or a host's own config
+#   OUT_DIR/cyclonedds-security-<role>.xml  the same element as a configuration that follows
+#                                     a host's own in CYCLONEDDS_URI (pilcfd run --hosts)
 #   OUT_DIR/validity.txt              the validity window every certificate and grant states
 #
 # Roles: sim, cockpit, bridge, monitor, operator (the default: all of them). The topics each
@@ -39,7 +41,7 @@ while [[ $# -gt 0 ]]; do
         --days) [[ $# -ge 2 ]] || die "--days needs a value (1..3650)"; days="$2"; shift 2 ;;
         --roles) [[ $# -ge 2 ]] || die "--roles needs a comma-separated list (of: ${ALL_ROLES[*]})"; roles_csv="$2"; shift 2 ;;
         --force) force=1; shift ;;
-        -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
         -*) die "unknown option '$1' (options: --days N, --roles r1,r2, --force)" ;;
         *) [[ -z "$out" ]] || die "one OUT_DIR only (got '$out' and '$1')"; out="$1"; shift ;;
     esac
@@ -68,16 +70,20 @@ fi
 # (sim_server/app, cockpit_bridge/app, cfd_cluster/bridge, monitor/app): the sim also writes
 # SimCommand (its CMD_STOP ends the CFD job and the monitor); every program but the monitor
 # publishes Telemetry. The operator is whoever commands a run (pause, run, stop).
+# The sim also writes AircraftStateInterop (pilcfd-sim --interop-rate-hz), the mirror for
+# other vendors' readers: no role reads it (a foreign reader has no identity of this CA, so
+# it cannot join a secured domain: docs/deploy.md, "Security"). The clock probes: the monitor
+# writes ClockProbe, the sim, the bridge and the cockpit answer with ClockReply.
 grants_of() {
     case "$1" in
-        sim)      pub="pilcfd_AircraftState pilcfd_RotorSources pilcfd_SimCommand pilcfd_Telemetry"
-                  sub="pilcfd_PilotInput pilcfd_FlowSamples pilcfd_SimCommand" ;;
-        cockpit)  pub="pilcfd_PilotInput pilcfd_Telemetry"
-                  sub="pilcfd_AircraftState" ;;
-        bridge)   pub="pilcfd_FlowSamples pilcfd_Telemetry"
-                  sub="pilcfd_RotorSources pilcfd_SimCommand" ;;
-        monitor)  pub=""
-                  sub="pilcfd_PilotInput pilcfd_AircraftState pilcfd_RotorSources pilcfd_FlowSamples pilcfd_Telemetry pilcfd_SimCommand" ;;
+        sim)      pub="pilcfd_AircraftState pilcfd_RotorSources pilcfd_SimCommand pilcfd_Telemetry pilcfd_AircraftStateInterop pilcfd_ClockReply"
+                  sub="pilcfd_PilotInput pilcfd_FlowSamples pilcfd_SimCommand pilcfd_ClockProbe" ;;
+        cockpit)  pub="pilcfd_PilotInput pilcfd_Telemetry pilcfd_ClockReply"
+                  sub="pilcfd_AircraftState pilcfd_ClockProbe" ;;
+        bridge)   pub="pilcfd_FlowSamples pilcfd_Telemetry pilcfd_ClockReply"
+                  sub="pilcfd_RotorSources pilcfd_SimCommand pilcfd_ClockProbe" ;;
+        monitor)  pub="pilcfd_ClockProbe"
+                  sub="pilcfd_PilotInput pilcfd_AircraftState pilcfd_RotorSources pilcfd_FlowSamples pilcfd_Telemetry pilcfd_SimCommand pilcfd_ClockReply" ;;
         operator) pub="pilcfd_SimCommand"
                   sub="pilcfd_Telemetry" ;;
     esac
@@ -288,7 +294,8 @@ EOF
 if [[ $force -eq 1 ]]; then
     rm -f "$out"/ca.key "$out"/ca.pem "$out"/governance.* "$out"/validity.txt
     for r in "${ALL_ROLES[@]}"; do
-        rm -f "$out/$r.key" "$out/$r.pem" "$out/permissions-$r.xml" "$out/permissions-$r.p7s" "$out/security-$r.xml"
+        rm -f "$out/$r.key" "$out/$r.pem" "$out/permissions-$r.xml" "$out/permissions-$r.p7s" "$out/security-$r.xml" \
+            "$out/cyclonedds-security-$r.xml"
     done
 fi
 chmod 600 "$tmp"/*.key
@@ -296,5 +303,6 @@ for f in ca.key ca.pem governance.xml governance.p7s validity.txt; do mv "$tmp/$
 for r in "${roles[@]}"; do
     for f in "$r.key" "$r.pem" "permissions-$r.xml" "permissions-$r.p7s"; do mv "$tmp/$f" "$out/$f"; done
     "$HERE/security-fragment.sh" "$out" "$r" > "$out/security-$r.xml"
+    "$HERE/security-fragment.sh" --document "$out" "$r" > "$out/cyclonedds-security-$r.xml"
 done
 echo "make-lab-ca.sh: lab CA and roles (${roles[*]}) in $out, valid $not_before_xml .. $not_after_xml UTC"

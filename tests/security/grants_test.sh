@@ -5,10 +5,14 @@
 #   grants_test.sh SEC_PEER SOURCE_DIR
 #
 # For each role, a participant with the role's identity and grant tries a writer and a reader
-# of each of the six topics (sec_peer grants); the topics Cyclone allows must be exactly the
-# policy below: only the cockpit publishes PilotInput, only the sim AircraftState and
-# RotorSources, only the bridge FlowSamples, only the operator (and the sim, whose CMD_STOP
-# ends the other processes) SimCommand; the monitor only reads. Without security everything
+# of each of the nine topics (sec_peer grants); the topics Cyclone allows must be exactly the
+# policy below: only the cockpit publishes PilotInput, only the sim AircraftState,
+# RotorSources and the interop mirror AircraftStateInterop (which no role reads: a foreign
+# reader cannot join a secured domain), only the bridge FlowSamples, only the operator (and
+# the sim, whose CMD_STOP ends the other processes) SimCommand; the monitor reads the run and
+# alone sends ClockProbe, which the sim, the bridge and the cockpit answer with ClockReply.
+# A role's grant also works as a second configuration after the host's own (what pilcfd run
+# --hosts does: cyclonedds-security-ROLE.xml). Without security everything
 # is allowed (which shows the probe can see an allowed writer). First, the script's own
 # promises: P-256 keys, certificates and grants with the validity it states, documents that
 # verify against the CA, a second run and bad options refused (exit 2) with nothing written.
@@ -50,12 +54,14 @@ check "--days 0 is refused (exit 2; got $rc), nothing written" test $rc = 2 -a !
 rc=$?
 check "an unknown role is refused (exit 2; got $rc), nothing written" test $rc = 2 -a ! -e "$work/bad"
 
-all="PilotInput,AircraftState,RotorSources,FlowSamples,Telemetry,SimCommand"
+# sec_peer grants' order: the six topics of the coupled run, the interop mirror, the clock
+# topics (probed by name: they need not exist in the programs yet).
+all="PilotInput,AircraftState,RotorSources,FlowSamples,Telemetry,SimCommand,AircraftStateInterop,ClockProbe,ClockReply"
 declare -A expected=(
-    [sim]="pub=AircraftState,RotorSources,Telemetry,SimCommand sub=PilotInput,FlowSamples,SimCommand"
-    [cockpit]="pub=PilotInput,Telemetry sub=AircraftState"
-    [bridge]="pub=FlowSamples,Telemetry sub=RotorSources,SimCommand"
-    [monitor]="pub=- sub=$all"
+    [sim]="pub=AircraftState,RotorSources,Telemetry,SimCommand,AircraftStateInterop,ClockReply sub=PilotInput,FlowSamples,SimCommand,ClockProbe"
+    [cockpit]="pub=PilotInput,Telemetry,ClockReply sub=AircraftState,ClockProbe"
+    [bridge]="pub=FlowSamples,Telemetry,ClockReply sub=RotorSources,SimCommand,ClockProbe"
+    [monitor]="pub=ClockProbe sub=PilotInput,AircraftState,RotorSources,FlowSamples,Telemetry,SimCommand,ClockReply"
     [operator]="pub=SimCommand sub=Telemetry"
 )
 expect() {  # name, expected line, config file ("" for none)
@@ -78,6 +84,10 @@ for role in sim cockpit bridge monitor operator; do
         "$SRC/deploy/cyclonedds/loopback.xml" > "$work/$role.xml"
     expect "$role" "${expected[$role]}" "$work/$role.xml"
 done
+# pilcfd run --hosts' way: the host's configuration, then the role's own after it.
+got="$(CYCLONEDDS_URI="file://$SRC/deploy/cyclonedds/loopback.xml,file://$work/ca/cyclonedds-security-bridge.xml" \
+    "$PEER" grants 2>"$work/err")"
+check "bridge, its <Security> as a second configuration: $got" test "$got" = "${expected[bridge]}"
 expect "no security" "pub=$all sub=$all" ""
 if [[ $failures -gt 0 ]]; then
     echo "$failures check(s) failed"

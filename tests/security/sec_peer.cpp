@@ -12,9 +12,14 @@
 //                                     PilotInput at 50 Hz and SimCommand CMD_STOP to "*"
 //   sec_peer command <kind> <seconds> publish one SimCommand (run, pause, stop) to "*" once a
 //                                     reader matched (or after <seconds>), then linger 1 s
-//   sec_peer grants                   try a writer and a reader of each of the six topics, each
-//                                     on a topic of its own, and report which Cyclone allowed:
-//                                     "pub=T1,T2 sub=T3,..." (topic names without "pilcfd_")
+//   sec_peer grants                   try a writer and a reader of each of the nine topics, each
+//                                     on a participant of its own, and report which Cyclone
+//                                     allowed: "pub=T1,T2 sub=T3,..." (topic names without
+//                                     "pilcfd_"): the six of the coupled run, AircraftStateInterop,
+//                                     and the clock topics ClockProbe and ClockReply by name only
+//                                     (a stand-in type: Cyclone's access control looks at the
+//                                     topic's name, never its type, so the grants can be tested
+//                                     before, or without, the programs that use the topics)
 // Each writer or reader that Cyclone refuses is reported as "<name>=refused" (with the call
 // and return code) and the mode goes on with what it has. Prints one "key=value ..." line;
 // exit 0, or 2 on an error (message on stderr).
@@ -24,6 +29,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "pilcfd/net/entities.hpp"
 
@@ -105,23 +111,31 @@ struct Watch {
 
 // Whether Cyclone lets this participant make a writer (or a reader) of T. Each attempt
 // has its own participant, so that a topic made for one attempt does not count for the next.
+// T is the type of the samples, `topic` the topic's name.
 template <class T, bool Write>
-bool allowed(const net::Clock& clock) {
-  net::Participant p(std::string("pilcfd-sec-peer-grants-") + net::TopicTraits<T>::name);
+bool allowed(const net::Clock& clock, const std::string& topic) {
+  net::Participant p("pilcfd-sec-peer-grants-" + topic);
   std::ostringstream ignored;
-  if constexpr (Write) {
-    return static_cast<bool>(try_create<T, net::Writer<T>>(ignored, "writer", p, clock));
-  } else {
-    return static_cast<bool>(try_create<T, net::Reader<T>>(ignored, "reader", p));
+  Endpoint<T, std::conditional_t<Write, net::Writer<T>, net::Reader<T>>> ep;
+  try {
+    ep.topic = std::make_unique<net::Topic<T>>(p, topic);
+    if constexpr (Write) {
+      ep.entity = std::make_unique<net::Writer<T>>(p, *ep.topic, clock);
+    } else {
+      ep.entity = std::make_unique<net::Reader<T>>(p, *ep.topic);
+    }
+  } catch (const net::DdsError&) {
+    return false;
   }
+  return true;
 }
 
 template <class T>
-void grants_of(const net::Clock& clock, std::string& pub, std::string& sub) {
-  std::string name = net::TopicTraits<T>::name;
-  name = name.substr(name.find('_') + 1);
-  if (allowed<T, true>(clock)) pub += (pub.empty() ? "" : ",") + name;
-  if (allowed<T, false>(clock)) sub += (sub.empty() ? "" : ",") + name;
+void grants_of(const net::Clock& clock, std::string& pub, std::string& sub,
+               const std::string& topic = net::TopicTraits<T>::name) {
+  const std::string name = topic.substr(topic.find('_') + 1);
+  if (allowed<T, true>(clock, topic)) pub += (pub.empty() ? "" : ",") + name;
+  if (allowed<T, false>(clock, topic)) sub += (sub.empty() ? "" : ",") + name;
 }
 
 int grants() {
@@ -133,6 +147,10 @@ int grants() {
   grants_of<msg::FlowSamples>(clock, pub, sub);
   grants_of<msg::Telemetry>(clock, pub, sub);
   grants_of<msg::SimCommand>(clock, pub, sub);
+  grants_of<msg::AircraftStateInterop>(clock, pub, sub);
+  // The clock topics by name, Telemetry standing in for their types.
+  grants_of<msg::Telemetry>(clock, pub, sub, "pilcfd_ClockProbe");
+  grants_of<msg::Telemetry>(clock, pub, sub, "pilcfd_ClockReply");
   std::cout << "pub=" << (pub.empty() ? "-" : pub) << " sub=" << (sub.empty() ? "-" : sub) << std::endl;
   return 0;
 }
