@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # One run of a scenario across the namespace lab, by hand:
-#   deploy/lab/run-lab.sh SCENARIO.toml [pilcfd run options...]
-# builds the lab (netns.sh up), writes each host's Cyclone DDS configuration
-# and the lab's hosts file, runs `pilcfd run SCENARIO --hosts FILE ...`
+#   deploy/lab/run-lab.sh [--insecure] SCENARIO.toml [pilcfd run options...]
+# builds the lab (netns.sh up), writes each host's Cyclone DDS configuration,
+# a lab CA for this run (deploy/security/make-lab-ca.sh, valid one day, in
+# the lab's folder: it goes with the lab) and the lab's hosts file, whose
+# [security] names it, so that each process flies with its role's identity
+# (--insecure: security = "off", the plain lab), runs `pilcfd run SCENARIO --hosts FILE ...`
 # (the sim in the sim host, mpirun and the bridge in the bridge host, the
 # solver ranks on node1 and node2), prints the figures (wall time, CPU
 # seconds per process, the bytes each host's lab link carried) and removes
@@ -17,7 +20,9 @@ HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "${HERE}/../.." && pwd)"
 export PILCFD_LAB="${PILCFD_LAB:-pilcfd-lab}"
 PILCFD="${PILCFD_LAUNCHER:-${ROOT}/build/release/sim_server/launcher/pilcfd}"
-[[ $# -ge 1 ]] || { echo "usage: run-lab.sh SCENARIO.toml [pilcfd run options...]" >&2; exit 2; }
+secure=1
+if [[ "${1:-}" == "--insecure" ]]; then secure=0; shift; fi
+[[ $# -ge 1 ]] || { echo "usage: run-lab.sh [--insecure] SCENARIO.toml [pilcfd run options...]" >&2; exit 2; }
 [[ -x "$PILCFD" ]] || { echo "run-lab.sh: no launcher at $PILCFD (build it, or set PILCFD_LAUNCHER)" >&2; exit 2; }
 scenario="$1"; shift
 args=("$@")
@@ -71,11 +76,17 @@ trap 'on_signal TERM' TERM
 
 state="/run/pilcfd-lab/${PILCFD_LAB}"
 for h in sim cockpit bridge; do "${HERE}/netns.sh" dds-config "$h" >/dev/null; done
-# The namespace lab's hosts file for this lab's name, every path absolute.
+# The namespace lab's hosts file for this lab's name, every path absolute;
+# secured by a CA of this run's own, or plain.
+security_edit=(-e "s#^\[security\]#security = \"off\"#" -e "/^ca_dir = /d")
+if [[ $secure -eq 1 ]]; then
+    "${ROOT}/deploy/security/make-lab-ca.sh" "${state}/ca" --days 1 >/dev/null || exit 2
+    security_edit=()
+fi
 sed -e "s#/run/pilcfd-lab/pilcfd-lab/#${state}/#" \
     -e "s#\"./netns-agent.sh\"#\"${HERE}/netns-agent.sh\"#" \
     -e "s#\"cluster.netns.hostfile\"#\"${HERE}/cluster.netns.hostfile\"#" \
-    "${HERE}/hosts.netns.toml" > "${state}/hosts.toml"
+    "${security_edit[@]}" "${HERE}/hosts.netns.toml" > "${state}/hosts.toml"
 
 link_bytes() {  # HOST -> "rx tx" of its lab link
     "${HERE}/netns.sh" exec "$1" sh -c 'echo $(cat /sys/class/net/lab0/statistics/rx_bytes) $(cat /sys/class/net/lab0/statistics/tx_bytes)'
@@ -94,7 +105,7 @@ launcher_pid=""
 set -e
 t1=$(date +%s.%N)
 
-echo "run-lab.sh: lab ${PILCFD_LAB}: pilcfd run exit status ${rc}, wall $(/usr/bin/python3 -c "print(f'{$t1 - $t0:.1f}')") s (this machine's load included)"
+echo "run-lab.sh: lab ${PILCFD_LAB} (DDS Security $([[ $secure -eq 1 ]] && echo on || echo off)): pilcfd run exit status ${rc}, wall $(/usr/bin/python3 -c "print(f'{$t1 - $t0:.1f}')") s (this machine's load included)"
 echo "run-lab.sh: bytes over each host's lab link during the run (received / sent):"
 for h in sim bridge node1 node2; do
     read -r rx0 tx0 <<< "${before[$h]}"

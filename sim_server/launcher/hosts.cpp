@@ -10,7 +10,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <fstream>
+#include <iomanip>
 #include <random>
 #include <set>
 #include <sstream>
@@ -119,7 +121,128 @@ HostRole read_role(const config::Table& root, const std::string& role, const fs:
   return r;
 }
 
+// "2026-12-24T02:36:37" (UTC) as a time point; false if not that form.
+bool utc_time(const std::string& s, std::chrono::system_clock::time_point& out) {
+  std::tm tm{};
+  std::istringstream is(s);
+  is >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (is.fail() || s.size() != 19)
+    return false;
+  out = std::chrono::system_clock::from_time_t(timegm(&tm));
+  return true;
+}
+
+std::string utc_text(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  std::ostringstream os;
+  os << std::put_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  return os.str();
+}
+
+// The files a role's process reads for its identity and grant, in the CA
+// folder (make-lab-ca.sh's names); the first adds the role's <Security>
+// element to the host's configuration (security-fragment.sh --document).
+std::vector<std::string> identity_files(const fs::path& ca_dir, const std::string& role) {
+  std::vector<std::string> f;
+  for (const std::string& name :
+       {"cyclonedds-security-" + role + ".xml", std::string("ca.pem"), std::string("governance.p7s"),
+        role + ".pem", role + ".key", "permissions-" + role + ".p7s"}) {
+    f.push_back((ca_dir / name).string());
+  }
+  return f;
+}
+
+// The hosts file's `security`: a table [security] with ca_dir, or the
+// string "off"; anything else, or nothing, is refused.
+void read_security(const config::Table& root, const std::vector<HostRole*>& roles, Hosts& h,
+                   std::chrono::system_clock::time_point now) {
+  const std::string how =
+      "allowed: a table [security] with ca_dir = \"FOLDER\" (the lab CA's folder, made by "
+      "deploy/security/make-lab-ca.sh FOLDER; every role flies with its own identity from it), or "
+      "security = \"off\" (no DDS Security: for a closed test bench only); docs/deploy.md, \"Security\"";
+  if (!root.has("security")) {
+    throw root.error("security", "missing: a run across hosts is secured by default; " + how);
+  }
+  std::optional<config::Table> t;
+  try {
+    t = root.table("security");
+  } catch (const config::ConfigError&) {
+    std::string off;
+    try {
+      off = root.string("security");
+    } catch (const config::ConfigError&) {
+      throw root.error("security", "neither a table nor a string; " + how);
+    }
+    if (off != "off")
+      throw root.error("security", "\"" + off + "\"; " + how);
+    return;
+  }
+  const fs::path ca_dir = t->file_path("ca_dir").lexically_normal();
+  std::vector<std::string> names;
+  for (const HostRole* r : roles)
+    names.push_back(r->role);
+  h.security = load_security(ca_dir, names, now, h.file.string() + ": " + t->key_path("ca_dir"));
+  for (HostRole* r : roles) {
+    r->security_files = identity_files(ca_dir, r->role);
+    r->security_config = r->security_files.front();
+  }
+}
+
 }  // namespace
+
+Security load_security(const fs::path& ca_dir, const std::vector<std::string>& roles,
+                       std::chrono::system_clock::time_point now, const std::string& where) {
+  const std::string make = " (make it with deploy/security/make-lab-ca.sh " + ca_dir.string() + " --days N)";
+  if (ca_dir.string().find(',') != std::string::npos) {  // CYCLONEDDS_URI is a comma-separated list
+    throw config::ConfigError(where + ": " + ca_dir.string() + ": a path without ','");
+  }
+  std::error_code ec;
+  if (!fs::is_directory(ca_dir, ec))
+    throw config::ConfigError(where + ": " + ca_dir.string() + " is not a folder" + make);
+  const fs::path file = ca_dir / "validity.txt";
+  std::ifstream in(file);
+  if (!in)
+    throw config::ConfigError(where + ": cannot read " + file.string() + make);
+  Security sec;
+  sec.ca_dir = ca_dir;
+  std::string listed;
+  for (std::string line; std::getline(in, line);) {
+    const std::vector<std::string> w = split_words(line);
+    if (w.size() >= 2 && w[0] == "not_before")
+      sec.not_before_utc = w[1];
+    else if (w.size() >= 2 && w[0] == "not_after")
+      sec.not_after_utc = w[1];
+    else if (!w.empty() && w[0] == "roles")
+      listed = " " + line.substr(line.find("roles") + 5) + " ";
+  }
+  std::chrono::system_clock::time_point from, until;
+  if (!utc_time(sec.not_before_utc, from) || !utc_time(sec.not_after_utc, until)) {
+    throw config::ConfigError(where + ": " + file.string() +
+                              ": no validity window (lines \"not_before YYYY-MM-DDTHH:MM:SS UTC\" and "
+                              "\"not_after ...\")" +
+                              make);
+  }
+  const std::string now_text = utc_text(now);
+  if (now < from) {
+    throw config::ConfigError(where + ": the lab CA of " + ca_dir.string() + " is not valid yet: from " +
+                              sec.not_before_utc + " UTC, now " + now_text +
+                              " UTC (is this host's clock behind the one that made it?)");
+  }
+  if (now >= until) {
+    throw config::ConfigError(where + ": the lab CA of " + ca_dir.string() + " expired at " +
+                              sec.not_after_utc + " UTC (now " + now_text +
+                              " UTC): make a new one with deploy/security/make-lab-ca.sh " + ca_dir.string() +
+                              " --force --days N and give it to every host");
+  }
+  for (const auto& r : roles) {
+    if (listed.find(" " + r + " ") == std::string::npos) {
+      throw config::ConfigError(where + ": " + file.string() + " lists no identity of role " + r + make);
+    }
+  }
+  return sec;
+}
 
 std::vector<ClusterNode> load_mpi_hostfile(const fs::path& file) {
   std::ifstream in(file);
@@ -165,7 +288,7 @@ std::vector<ClusterNode> load_mpi_hostfile(const fs::path& file) {
   return nodes;
 }
 
-Hosts load_hosts(const fs::path& file) {
+Hosts load_hosts(const fs::path& file, std::chrono::system_clock::time_point now) {
   Hosts h;
   h.file = fs::absolute(file);
   const fs::path folder = h.file.parent_path();
@@ -176,9 +299,11 @@ Hosts load_hosts(const fs::path& file) {
   if (root.has("monitor")) {
     h.monitor = read_role(root, "monitor", folder, agent);
   } else {
-    h.monitor = h.sim;  // the monitor runs beside the flight model
-    h.monitor.role = "monitor";
+    h.monitor = h.sim;           // the monitor runs beside the flight model
+    h.monitor.role = "monitor";  // with the monitor's own identity
   }
+  // The solver ranks use no DDS: only these three roles need an identity.
+  read_security(root, {&h.sim, &h.monitor, &h.bridge}, h, now);
   const config::Table c = root.table("cluster");
   h.mpi_hostfile = c.file_path("hostfile").lexically_normal();
   h.network = c.string("network");
@@ -229,7 +354,10 @@ std::string shell_quote(const std::string& s) {
 }
 
 std::vector<std::string> role_env(const HostRole& r, const std::vector<std::string>& extra) {
-  std::vector<std::string> env = {"CYCLONEDDS_URI=file://" + r.dds_config};
+  // A second configuration after the first adds its elements (Cyclone merges
+  // a comma-separated list): the host's, then the role's <Security>.
+  std::vector<std::string> env = {"CYCLONEDDS_URI=file://" + r.dds_config +
+                                  (r.security_config.empty() ? "" : ",file://" + r.security_config)};
   for (const auto& e : extra)
     env.push_back(e);
   for (char** e = environ; *e != nullptr; ++e) {
@@ -243,7 +371,7 @@ std::vector<std::string> remote_command(const HostRole& r, const std::vector<std
                                         const std::vector<std::string>& env, const fs::path& cwd) {
   std::string line = "cd " + shell_quote(cwd.string()) + " && exec env";
   for (const auto& e : env)
-    line += " " + shell_quote(e);
+    line.append(" ").append(shell_quote(e));
   if (r.agent.stop == AgentStop::stdin_closed) {
     // The agent passes no signal: the command runs in the background of a
     // shell that sends it SIGTERM when the agent's connection closes (its
@@ -259,7 +387,7 @@ std::vector<std::string> remote_command(const HostRole& r, const std::vector<std
             " pilcfd-remote";
   }
   for (const auto& a : argv)
-    line += " " + shell_quote(a);
+    line.append(" ").append(shell_quote(a));
   std::vector<std::string> cmd = r.agent.words;
   cmd.push_back(r.host);
   cmd.push_back(line);
@@ -371,14 +499,14 @@ void check_hosts(const Hosts& h, const fs::path& dir, const std::vector<std::str
     std::string host;
     std::vector<std::string> files;     // readable
     std::vector<std::string> programs;  // executable
+    std::string dds_config;             // secured runs: must hold no <Security> of its own
   };
   std::vector<Probe> probes;
   auto role_probe = [&](const HostRole& r, const std::vector<std::string>& programs) {
-    probes.push_back({r.role + " host '" + r.host + "' (" + r.role + ".host)",
-                      r.agent.words,
-                      r.host,
-                      {r.dds_config},
-                      programs});
+    std::vector<std::string> files = {r.dds_config};
+    files.insert(files.end(), r.security_files.begin(), r.security_files.end());
+    probes.push_back({r.role + " host '" + r.host + "' (" + r.role + ".host)", r.agent.words, r.host, files,
+                      programs, r.security_config.empty() ? std::string() : r.dds_config});
   };
   role_probe(h.sim, sim_programs);
   if (monitor)
@@ -389,7 +517,8 @@ void check_hosts(const Hosts& h, const fs::path& dir, const std::vector<std::str
                       split_words(h.mpi_agent),
                       n.host,
                       {},
-                      node_programs});
+                      node_programs,
+                      {}});
   }
   std::string problems;
   for (const Probe& p : probes) {
@@ -398,6 +527,12 @@ void check_hosts(const Hosts& h, const fs::path& dir, const std::vector<std::str
                          shell_quote("the run folder " + dir.string() + " is not visible there") + ";";
     for (const auto& f : p.files) {
       script += " test -r " + shell_quote(f) + " || echo " + shell_quote("cannot read " + f) + ";";
+    }
+    if (!p.dds_config.empty()) {  // two <Security> elements: which one would Cyclone use?
+      script +=
+          " ! grep -q '<Security' " + shell_quote(p.dds_config) + " 2>/dev/null || echo " +
+          shell_quote(p.dds_config + " has a <Security> element of its own (the launcher adds the role's)") +
+          ";";
     }
     for (const auto& x : p.programs) {
       script += " test -x " + shell_quote(x) + " || echo " + shell_quote("no program " + x) + ";";

@@ -4,6 +4,10 @@
 // per role, the host, its lab address, its Cyclone DDS configuration and the
 // agent that reaches it (ssh by default; deploy/lab/netns-agent.sh in the
 // namespace lab); the cluster's solver nodes come from an Open MPI hostfile.
+// A run across hosts is secured by default (DDS Security, docs/deploy.md,
+// "Security"): the file's [security] names the lab CA's folder (made by
+// deploy/security/make-lab-ca.sh) and each role flies with its own identity
+// from it; a file without it is refused unless it says security = "off".
 //
 // What this code relies on:
 // - an agent is called as `AGENT... HOST COMMAND`, COMMAND one word that a
@@ -17,8 +21,12 @@
 //   the launcher's signals reach it; with "stdin" (ssh) a signal ends only
 //   the local agent, so the remote command is wrapped: it gets SIGTERM when
 //   the agent's connection, and with it the wrapper's stdin, closes
-//   (remote_command; the launcher holds the agent's stdin open while it runs).
+//   (remote_command; the launcher holds the agent's stdin open while it runs);
+// - the CA folder has the same path on every host of a secured run (shared,
+//   or copied there): each role's process reads its identity from it, and
+//   the launcher reads its validity.txt here.
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -45,6 +53,17 @@ struct HostRole {
   std::string address;     // its IPv4 lab address
   std::string dds_config;  // the Cyclone DDS configuration file on that host (CYCLONEDDS_URI)
   Agent agent;
+  // Secured runs: the file that adds the role's <Security> element to
+  // dds_config (CA_DIR/cyclonedds-security-ROLE.xml, listed second in
+  // CYCLONEDDS_URI) and the files it names; empty with security = "off".
+  std::string security_config;
+  std::vector<std::string> security_files;
+};
+
+// The hosts file's security setting.
+struct Security {
+  std::filesystem::path ca_dir;               // [security] ca_dir; empty: security = "off"
+  std::string not_before_utc, not_after_utc;  // the CA's validity.txt ("2026-12-24T02:36:37")
 };
 
 struct ClusterNode {
@@ -55,6 +74,7 @@ struct ClusterNode {
 struct Hosts {
   std::filesystem::path file;  // the hosts file, absolute
   HostRole sim, monitor, bridge;
+  Security security;
   std::filesystem::path mpi_hostfile;   // the cluster's solver nodes (Open MPI hostfile)
   std::vector<ClusterNode> nodes;       // read from it
   std::string network;                  // CIDR of the lab network: btl_tcp_if_include, oob_tcp_if_include
@@ -63,8 +83,17 @@ struct Hosts {
 };
 
 // Reads a hosts file; throws config::ConfigError naming the file, the key
-// and what is allowed.
-Hosts load_hosts(const std::filesystem::path& file);
+// and what is allowed. With [security], the CA folder's validity.txt must
+// hold a window that covers `now` and list the sim, monitor and bridge roles.
+Hosts load_hosts(const std::filesystem::path& file,
+                 std::chrono::system_clock::time_point now = std::chrono::system_clock::now());
+
+// The window of a CA folder's validity.txt (make-lab-ca.sh), checked to
+// cover `now` and to list `roles`; throws config::ConfigError that starts
+// with `where` (the hosts file and its key that named the folder) and says
+// what is wrong and how to mend it.
+Security load_security(const std::filesystem::path& ca_dir, const std::vector<std::string>& roles,
+                       std::chrono::system_clock::time_point now, const std::string& where);
 
 // Reads an Open MPI hostfile ("HOST [slots=N] [max_slots=N]" lines, # comments);
 // throws config::ConfigError naming the file and the line.
@@ -80,7 +109,7 @@ std::vector<std::string> remote_command(const HostRole& r, const std::vector<std
                                         const std::filesystem::path& cwd);
 
 // The environment a process on `r`'s host gets: CYCLONEDDS_URI from its
-// dds_config, then `extra` and every PILCFD_* variable of
+// dds_config (and its security_config after it), then `extra` and every PILCFD_* variable of
 // the launcher's own environment (PILCFD_DDS_DOMAIN, PILCFD_LAB, ...).
 std::vector<std::string> role_env(const HostRole& r, const std::vector<std::string>& extra);
 
@@ -98,9 +127,10 @@ void write_job_hostfile(const Hosts& h, const std::filesystem::path& file);
 // sim's, with `monitor` the monitor's, the bridge's, each cluster node's
 // through the cluster's agent) the run folder `dir` is visible (a file
 // written here is read back there), the role's DDS configuration readable
-// and its programs (`sim_programs`, `bridge_programs`, `node_programs`)
-// executable. Throws std::runtime_error naming the hosts file, each host and
-// what it lacks. Waits at most `timeout_s` per host.
+// (with no <Security> element of its own in a secured run, where the role's
+// identity files must be readable there too) and its programs (`sim_programs`, `bridge_programs`,
+// `node_programs`) executable. Throws std::runtime_error naming the hosts file, each host and what it lacks.
+// Waits at most `timeout_s` per host.
 void check_hosts(const Hosts& h, const std::filesystem::path& dir,
                  const std::vector<std::string>& sim_programs,
                  const std::vector<std::string>& bridge_programs,

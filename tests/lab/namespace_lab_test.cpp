@@ -146,7 +146,19 @@ struct LabRun {
   std::map<std::string, std::set<std::string>> hosts_of;  // program -> the lab hosts it ran in
   std::set<std::string> outside;                          // programs seen outside every lab host
   std::set<std::string> root_links;  // this namespace's interfaces of the lab's kind, seen while it flew
+  // program -> the CYCLONEDDS_URI of its environment (one per program: they must agree)
+  std::map<std::string, std::set<std::string>> dds_uri_of;
 };
+
+// A process's environment variable `name` ("" if unset or gone).
+std::string environment_of(pid_t pid, const std::string& name) {
+  std::istringstream env(read_text("/proc/" + std::to_string(pid) + "/environ"));
+  for (std::string e; std::getline(env, e, '\0');) {
+    if (e.rfind(name + "=", 0) == 0)
+      return e.substr(name.size() + 1);
+  }
+  return "";
+}
 
 class NamespaceLab : public ::testing::Test {
  protected:
@@ -221,6 +233,8 @@ LabRun fly_in_lab(const std::string& name, const std::string& out) {
           r.hosts_of[program].insert(h->second);
         else
           r.outside.insert(program);
+        if (c != "mpirun" && c != "pilcfd-cfd-solv")  // the DDS participants
+          r.dds_uri_of[program].insert(environment_of(pid, "CYCLONEDDS_URI"));
       }
     }
     script.wait_for_line("\x01 never printed", 200ms);
@@ -254,7 +268,10 @@ std::vector<std::string> rows_but_wall(const fs::path& csv) {
 
 }  // namespace
 
-TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabBitForBitAsOnLoopback) {
+// Secured, as run-lab.sh flies by default: each DDS participant of the run
+// has its host's configuration and, after it, its own role's <Security>
+// from the run's lab CA (pilcfd run --hosts; docs/deploy.md, "Security").
+TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabSecuredBitForBitAsOnLoopback) {
   const std::string out = out_dir("lab");
   const LabRun lab_run = fly_in_lab(lab("a"), out);
   ASSERT_EQ(lab_run.status, 0) << lab_run.output;
@@ -268,6 +285,19 @@ TEST_F(NamespaceLab, CoupledSmokeFliesAcrossTheLabBitForBitAsOnLoopback) {
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-cfd-brid"), Hosts{"bridge"});
   EXPECT_EQ(lab_run.hosts_of.at("mpirun"), Hosts{"bridge"});
   EXPECT_EQ(lab_run.hosts_of.at("pilcfd-cfd-solv"), (Hosts{"node1", "node2"}));
+  EXPECT_NE(lab_run.output.find("(DDS Security on)"), std::string::npos) << lab_run.output;
+  const std::string state = "/run/pilcfd-lab/" + lab("a") + "/";
+  const std::map<std::string, std::pair<std::string, std::string>> roles = {
+      {"pilcfd-sim", {"sim", "sim"}},
+      {"pilcfd-monitor", {"sim", "monitor"}},  // the sim host's configuration, the monitor's identity
+      {"pilcfd-cfd-brid", {"bridge", "bridge"}}};
+  for (const auto& [program, host_role] : roles) {
+    const std::string expected = "file://" + state + "cyclonedds-" + host_role.first + ".xml,file://" +
+                                 state + "ca/cyclonedds-security-" + host_role.second + ".xml";
+    const auto seen = lab_run.dds_uri_of.find(program);
+    ASSERT_NE(seen, lab_run.dds_uri_of.end()) << program;
+    EXPECT_EQ(seen->second, std::set<std::string>{expected}) << program;
+  }
   // The traffic crossed the lab links: the sim's RotorSources to the bridge
   // (about 38 MB in this run), the MPI exchanges to and between the nodes
   // (80-125 MB each). A topology that stayed on one host's loopback or

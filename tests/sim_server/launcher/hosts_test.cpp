@@ -15,6 +15,9 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -45,7 +48,8 @@ void write(const fs::path& p, const std::string& text) {
     fs::permissions(p, fs::perms::owner_all, fs::perm_options::add);
 }
 
-const std::string k_good = R"(
+// Plain: security = "off" (the secured case has tests of its own below).
+const std::string k_good = R"(security = "off"
 [sim]
 host = "fdm"
 address = "192.168.10.1"
@@ -151,13 +155,44 @@ TEST(Hosts, ReadsEachRoleWithTheDefaults) {
   EXPECT_EQ(n.mpi_agent, (dir / "agent.sh").string());
 }
 
+// A lab CA made by make-lab-ca.sh in `dir` (valid one day), for `roles`.
+fs::path make_ca(const fs::path& dir, const std::string& roles = "sim,monitor,bridge") {
+  const std::string cmd = std::string(PILCFD_SOURCE_DIR) + "/deploy/security/make-lab-ca.sh " + dir.string() +
+                          " --days 1 --roles " + roles + " > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return dir;
+}
+
+// A shipped hosts file, its ca_dir `ca` and every relative path made
+// absolute, copied into `dir`.
+fs::path shipped_with_ca(const std::string& name, const fs::path& ca, const fs::path& dir) {
+  const fs::path lab = fs::path(PILCFD_SOURCE_DIR) / "deploy/lab";
+  std::ifstream in(lab / name);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("\nca_dir = \"");
+  EXPECT_NE(at, std::string::npos) << name << " has no ca_dir";
+  text.replace(at, text.find('\n', at + 1) - at, "\nca_dir = \"" + ca.string() + "\"");
+  for (const std::string rel : {"./netns-agent.sh", "cluster.example.hostfile", "cluster.netns.hostfile"}) {
+    const auto r = text.find("\"" + rel + "\"");
+    if (r != std::string::npos)
+      text.replace(r + 1, rel.size(), (lab / rel).lexically_normal().string());
+  }
+  write(dir / name, text);
+  return dir / name;
+}
+
 TEST(Hosts, TheShippedHostsFilesRead) {
   const fs::path lab = fs::path(PILCFD_SOURCE_DIR) / "deploy/lab";
-  const Hosts real = load_hosts(lab / "hosts.example.toml");
+  const fs::path dir = fresh_dir("shipped");
+  const fs::path ca = make_ca(dir / "ca");
+  const Hosts real = load_hosts(shipped_with_ca("hosts.example.toml", ca, dir));
+  EXPECT_EQ(real.security.ca_dir, ca);  // both secured
+  EXPECT_EQ(real.monitor.security_config, (ca / "cyclonedds-security-monitor.xml").string());
   EXPECT_EQ(real.monitor.host, "operator.lab");
   EXPECT_EQ(real.nodes.size(), 2u);
   EXPECT_EQ(real.mpi_params.size(), 9u);  // three "--mca NAME VALUE": the pinned port ranges
-  const Hosts ns = load_hosts(lab / "hosts.netns.toml");
+  const Hosts ns = load_hosts(shipped_with_ca("hosts.netns.toml", ca, dir));
+  EXPECT_EQ(ns.security.ca_dir, ca);
   EXPECT_EQ(ns.sim.agent.words, std::vector<std::string>{(lab / "netns-agent.sh").string()});
   EXPECT_EQ(ns.sim.agent.stop, AgentStop::signal);
   ASSERT_EQ(ns.nodes.size(), 2u);
@@ -191,6 +226,121 @@ TEST(Hosts, RefusesABadFileNamingTheFileTheKeyAndWhatIsAllowed) {
     EXPECT_EQ(m.rfind(fs::path(::testing::TempDir()).string(), 0), 0u) << m;  // the hosts file's name first
     EXPECT_NE(m.find("hosts.toml: "), std::string::npos) << m;
   }
+}
+
+TEST(Hosts, ARunAcrossHostsIsSecuredUnlessTheFileSaysOff) {
+  const std::string plain = replaced(k_good, "security = \"off\"\n", "");
+  const std::string m = refusal(plain);
+  EXPECT_NE(m.find("hosts.toml: security: missing: a run across hosts is secured by default"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("[security] with ca_dir"), std::string::npos) << m;
+  EXPECT_NE(m.find("make-lab-ca.sh"), std::string::npos) << m;
+  EXPECT_NE(m.find("security = \"off\""), std::string::npos) << m;  // how to opt out
+  EXPECT_NE(refusal("security = \"on\"\n" + plain).find("security: \"on\"; allowed:"), std::string::npos);
+  EXPECT_NE(refusal("security = false\n" + plain).find("security: neither a table nor a string"),
+            std::string::npos);
+  EXPECT_NE(refusal(plain + "[security]\n").find("security.ca_dir"), std::string::npos);
+  EXPECT_NE(refusal(plain + "[security]\nca_dir = \"/nonexistent/ca\"\n")
+                .find("security.ca_dir: /nonexistent/ca is not a folder (make it with "
+                      "deploy/security/make-lab-ca.sh"),
+            std::string::npos);
+  // CYCLONEDDS_URI is a comma-separated list: a folder with a comma would split.
+  EXPECT_NE(refusal(plain + "[security]\nca_dir = \"/tmp/a,b\"\n")
+                .find("security.ca_dir: /tmp/a,b: a path without ','"),
+            std::string::npos);
+  // Off: no role gets a <Security>.
+  const Hosts h = load_hosts(hosts_file(fresh_dir("off"), k_good));
+  EXPECT_TRUE(h.security.ca_dir.empty());
+  EXPECT_EQ(role_env(h.bridge, {}).front(), "CYCLONEDDS_URI=file:///etc/pilcfd/cyclonedds-bridge.xml");
+}
+
+TEST(Hosts, ASecuredRunGivesEachRoleItsOwnIdentity) {
+  const fs::path dir = fresh_dir("secured");
+  const fs::path ca = make_ca(dir / "ca");
+  const std::string plain = replaced(k_good, "security = \"off\"\n", "");
+  const Hosts h = load_hosts(hosts_file(dir, plain + "[security]\nca_dir = \"ca\"\n"));  // beside the file
+  EXPECT_EQ(h.security.ca_dir, ca);
+  // The monitor beside the sim, with the sim host's configuration but its
+  // own identity; each role's <Security> after its host's configuration.
+  for (const HostRole* r : {&h.sim, &h.monitor, &h.bridge}) {
+    const std::string own = (ca / ("cyclonedds-security-" + r->role + ".xml")).string();
+    EXPECT_EQ(r->security_config, own);
+    EXPECT_EQ(role_env(*r, {}).front(), "CYCLONEDDS_URI=file://" + r->dds_config + ",file://" + own);
+    // Every file the launcher checks on the role's host is one make-lab-ca.sh wrote.
+    ASSERT_EQ(r->security_files.size(), 6u);
+    for (const auto& f : r->security_files)
+      EXPECT_TRUE(fs::is_regular_file(f)) << f;
+    EXPECT_NE(
+        std::find(r->security_files.begin(), r->security_files.end(), (ca / (r->role + ".key")).string()),
+        r->security_files.end());
+  }
+  EXPECT_EQ(h.monitor.dds_config, h.sim.dds_config);
+  // The element is the one security-fragment.sh writes for the role.
+  std::ifstream in(h.bridge.security_config);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<IdentityCertificate>file:" + (ca / "bridge.pem").string() + "</IdentityCertificate>"),
+            std::string::npos)
+      << text;
+}
+
+TEST(Hosts, TheLabCaMustBeValidNowAndHoldEveryRole) {
+  const fs::path dir = fresh_dir("validity");
+  make_ca(dir / "ca");
+  const std::string plain = replaced(k_good, "security = \"off\"\n", "");
+  const fs::path file = hosts_file(dir, plain + "[security]\nca_dir = \"ca\"\n");
+  const auto now = std::chrono::system_clock::now();
+  auto message = [&](std::chrono::system_clock::time_point t) -> std::string {
+    try {
+      load_hosts(file, t);
+    } catch (const pilcfd::config::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(now), "");
+  EXPECT_EQ(message(now + std::chrono::hours(23)), "");  // valid one day
+  const std::string expired = message(now + std::chrono::hours(25));
+  EXPECT_NE(expired.find(file.string() + ": security.ca_dir: the lab CA of " + (dir / "ca").string() +
+                         " expired at "),
+            std::string::npos)
+      << expired;
+  EXPECT_NE(expired.find("make-lab-ca.sh " + (dir / "ca").string() + " --force"), std::string::npos)
+      << expired;
+  EXPECT_NE(message(now - std::chrono::minutes(5)).find("is not valid yet"), std::string::npos);
+  // A CA without the monitor's identity.
+  const fs::path partial = fresh_dir("partial");
+  make_ca(partial / "ca", "sim,bridge");
+  const std::string m = refusal(plain + "[security]\nca_dir = \"" + (partial / "ca").string() + "\"\n");
+  EXPECT_NE(m.find("validity.txt lists no identity of role monitor"), std::string::npos) << m;
+}
+
+TEST(Hosts, TheLauncherRefusesASecuredRunWhoseIdentityIsNotReadableOnItsHost) {
+  const fs::path dir = fresh_dir("launcher_identity");
+  const fs::path ca = make_ca(dir / "ca");
+  fs::remove(ca / "bridge.key");
+  // Every host is this machine, reached through an agent with ssh's contract.
+  write(dir / "agent.sh", "#!/bin/sh\nshift\nexec sh -c \"$*\"\n");
+  write(dir / "own-security.xml", "<CycloneDDS><Domain><Security/></Domain></CycloneDDS>\n");
+  std::string text = "agent = \"./agent.sh\"\n" + replaced(k_good, "security = \"off\"\n", "") +
+                     "[security]\nca_dir = \"ca\"\n";
+  text = replaced(text, "cyclonedds-flight.xml\"", (dir / "own-security.xml").string() + "\"");
+  text = replaced(text, "/etc/pilcfd/cyclonedds-bridge.xml\"", "/dev/null\"");
+  const fs::path file = hosts_file(dir, text, "localhost\n");
+  const fs::path out = dir / "run";
+  auto p = pilcfd::test::with_messages(
+      PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
+                        "--hosts", file.string(), "--out", out.string(), "--no-plots"});
+  EXPECT_EQ(p.wait_exit(60s), 2) << p.output();
+  EXPECT_NE(
+      p.output().find("bridge host 'cfd-bridge' (bridge.host): cannot read " + (ca / "bridge.key").string()),
+      std::string::npos)
+      << p.output();
+  EXPECT_NE(p.output().find("sim host 'fdm' (sim.host): " + (dir / "own-security.xml").string() +
+                            " has a <Security> element of its own"),
+            std::string::npos)
+      << p.output();
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Hosts, TheCommandLinesSurviveTheRemoteShell) {
@@ -308,9 +458,13 @@ TEST(Hosts, ThroughAnAgentThatPassesNoSignalAFirstSigintStillEndsTheFlightWithIt
   // The coupled smoke run on this machine through an ssh-like agent: each
   // command in a session of its own (setsid), so no signal of the launcher
   // reaches it; only the agent's stdin does (agent_stop "stdin"). mpirun
-  // runs the ranks here (the nodes are localhost).
+  // runs the ranks here (the nodes are localhost). Secured, as a run across
+  // hosts is by default: the sim and the bridge each with their own identity
+  // (a bridge with the sim's grant could not write FlowSamples, and the
+  // lockstep flight would not move).
   pilcfd::test::use_private_domain();
   const fs::path dir = fresh_dir("ssh_like");
+  make_ca(dir / "ca");
   write(dir / "agent.sh", "#!/bin/sh\nshift\nexec setsid --wait sh -c \"$*\"\n");
   const std::string loopback = std::string(PILCFD_SOURCE_DIR) + "/deploy/cyclonedds/loopback.xml";
   const fs::path file =
@@ -322,12 +476,16 @@ TEST(Hosts, ThroughAnAgentThatPassesNoSignalAFirstSigintStillEndsTheFlightWithIt
                      "[bridge]\nhost = \"localhost\"\naddress = \"127.0.0.1\"\ndds_config = \"" +
                      loopback +
                      "\"\n"
-                     "[cluster]\nhostfile = \"cluster.hostfile\"\nnetwork = \"127.0.0.0/8\"\n",
+                     "[cluster]\nhostfile = \"cluster.hostfile\"\nnetwork = \"127.0.0.0/8\"\n"
+                     "[security]\nca_dir = \"ca\"\n",
                  "localhost slots=2\n");
   const fs::path out = dir / "run";
   auto p = pilcfd::test::with_messages(
       PILCFD_LAUNCHER, {"run", std::string(PILCFD_SOURCE_DIR) + "/scenarios/hover_ige_1R_smoke.toml",
-                        "--hosts", file.string(), "--out", out.string(), "--no-plots"});
+                        "--hosts", file.string(), "--out", out.string(), "--no-plots",
+                        // at the wall clock's pace: on an idle machine a lockstep flight is over
+                        // in a second, before the SIGINT
+                        "--pace", "realtime"});
   // Once it flies (its live time history has grown), one SIGINT: the
   // launcher closes the sim's agent's stdin, the sim gets SIGTERM, ends its
   // flight at the step, writes its outputs and stops the CFD.
