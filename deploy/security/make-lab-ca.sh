@@ -41,7 +41,7 @@ while [[ $# -gt 0 ]]; do
         --days) [[ $# -ge 2 ]] || die "--days needs a value (1..3650)"; days="$2"; shift 2 ;;
         --roles) [[ $# -ge 2 ]] || die "--roles needs a comma-separated list (of: ${ALL_ROLES[*]})"; roles_csv="$2"; shift 2 ;;
         --force) force=1; shift ;;
-        -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
         -*) die "unknown option '$1' (options: --days N, --roles r1,r2, --force)" ;;
         *) [[ -z "$out" ]] || die "one OUT_DIR only (got '$out' and '$1')"; out="$1"; shift ;;
     esac
