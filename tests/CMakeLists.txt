@@ -40,4 +40,6 @@ endif()
 # Reference outputs of the whole product (needs every component).
 if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_COCKPIT)
   add_subdirectory(regression)
+  # The soak bench's own tests (the whole topology again).
+  add_subdirectory(bench)
 endif()
