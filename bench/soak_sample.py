@@ -266,6 +266,12 @@ def cmd_summarize(a):
             p["rss_mb_slope_per_h"] = None if b is None else round(b, 4)
             p["rss_mb_slope_se_per_h"] = None if se is None else round(se, 4)
             p["rss_mb_after_warmup_first"] = round(rss[after[0]], 2)
+            # the second half alone: a high-water mark reached early flattens
+            # here, a leak keeps its slope
+            half = after[len(after) // 2:]
+            b2, se2 = slope_with_se([t[i] / 3600.0 for i in half], [rss[i] for i in half])
+            p["rss_mb_slope_last_half_per_h"] = None if b2 is None else round(b2, 4)
+            p["rss_mb_slope_last_half_se_per_h"] = None if se2 is None else round(se2, 4)
             p["fds_after_warmup"] = [min(fds[i] for i in after), max(fds[i] for i in after)]
             p["threads_after_warmup"] = [min(thr[i] for i in after), max(thr[i] for i in after)]
             p["fds_held"] = held(fds, after)
@@ -379,7 +385,7 @@ def cmd_summarize(a):
         plot(by_pid, label, a, series)
     # print
     print(f"soak ({a.kind}): {t_end:.0f} s sampled every {a.period_s:g} s, warm-up {a.warmup_s:g} s")
-    print(f"{'process':24s} {'RSS MB':>9s} {'slope MB/h':>11s} {'SE':>7s} {'fds':>9s} {'threads':>9s} {'CPU s':>8s}")
+    print(f"{'process':24s} {'RSS MB':>9s} {'slope MB/h':>11s} {'SE':>7s} {'2nd half':>9s} {'fds':>9s} {'threads':>9s} {'CPU s':>8s}")
     for k, p in procs.items():
         if not p["judged"]:
             continue
@@ -387,7 +393,8 @@ def cmd_summarize(a):
         se = p["rss_mb_slope_se_per_h"]
         fa, ta = p["fds_after_warmup"] or ["-", "-"], p["threads_after_warmup"] or ["-", "-"]
         print(f"{k:24s} {p['rss_mb_last']:9.1f} {sl if sl is not None else float('nan'):+11.3f} "
-              f"{se if se is not None else float('nan'):7.3f} {str(fa[0]) + '..' + str(fa[1]):>9s} "
+              f"{se if se is not None else float('nan'):7.3f} "
+              f"{p.get('rss_mb_slope_last_half_per_h') if p.get('rss_mb_slope_last_half_per_h') is not None else float('nan'):+9.3f} {str(fa[0]) + '..' + str(fa[1]):>9s} "
               f"{str(ta[0]) + '..' + str(ta[1]):>9s} {p['cpu_s']:8.1f}")
     print(f"fds_max {out['fds_max']}, threads_max {out['threads_max']}, unanswered_exchanges {unanswered}")
     if run is not None:
@@ -407,36 +414,44 @@ def plot(by_pid, label, a, series):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     n = 4 if series else 3
-    fig, ax = plt.subplots(n, 1, figsize=(10, 2.6 * n), sharex=True)
+    fig, ax = plt.subplots(n, 1, figsize=(11, 2.7 * n), sharex=True)
+    deltas = [0.0]
     for pid, rs in sorted(by_pid.items()):
         t = [float(r["t_s"]) / 60.0 for r in rs]
         if len(t) < 2:
             continue
-        lab = label[pid]
-        ax[0].plot(t, [int(r["rss_kb"]) / 1024.0 for r in rs], label=lab)
-        ax[1].plot(t, [int(r["fds"]) for r in rs], label=lab)
-        ax[2].plot(t, [int(r["threads"]) for r in rs], label=lab)
-    ax[0].set_ylabel("RSS (MB)")
-    ax[0].set_yscale("log")
+        rss = [int(r["rss_kb"]) / 1024.0 for r in rs]
+        # the change since the end of the warm-up: a growth of 1 MB shows on a
+        # process of 50 MB
+        ref = next((v for x, v in zip(t, rss) if x >= a.warmup_s / 60.0), rss[-1])
+        lab = f"{label[pid]} ({ref:.0f} MB)"
+        ax[0].plot(t, [v - ref for v in rss], label=lab)
+        deltas += [v - ref for x, v in zip(t, rss) if x >= a.warmup_s / 60.0]
+        ax[1].plot(t, [int(r["fds"]) for r in rs], label=label[pid])
+        ax[2].plot(t, [int(r["threads"]) for r in rs], label=label[pid])
+    ax[0].set_ylabel("RSS - RSS at warm-up end (MB)")
+    ax[0].set_ylim(min(-2.0, min(deltas)) - 0.5, max(5.0, max(deltas)) + 0.5)  # the start is off the scale
     ax[1].set_ylabel("open fds")
     ax[2].set_ylabel("threads")
     if series:
         pts = [(s[0] / 60.0, s[1]) for s in series if s[1] is not None]
         if pts:
-            ax[3].step([p[0] for p in pts], [p[1] for p in pts], where="post", label="deadline misses (sim)")
-        pts = [(s[0] / 60.0, s[2]) for s in series if s[2] is not None]
-        if pts:
-            ax[3].step([p[0] for p in pts], [p[1] for p in pts], where="post", label="period overruns (monitor)")
+            ax[3].step([p[0] for p in pts], [p[1] for p in pts], where="post", label="deadline misses (the sim's count)")
+        if a.kind == "piloted":  # lockstep steps are slower than real time by design
+            pts = [(s[0] / 60.0, s[2]) for s in series if s[2] is not None]
+            if pts:
+                ax[3].step([p[0] for p in pts], [p[1] for p in pts], where="post", label="step period overruns (the monitor's)")
         ax[3].set_ylabel("cumulative count")
         ax[3].legend(fontsize=7, loc="upper left")
+        ax[3].grid(alpha=0.3)
     for x in ax[:3]:
         x.axvline(a.warmup_s / 60.0, color="grey", lw=0.8, ls="--")
         x.grid(alpha=0.3)
-    ax[0].legend(fontsize=7, loc="upper left", ncol=3)
+    ax[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax[-1].set_xlabel("time since the start (min); dashed: end of the warm-up")
     fig.suptitle(f"soak ({a.kind}): resident memory, open files, threads per process")
     fig.tight_layout()
-    fig.savefig(a.png, dpi=90)
+    fig.savefig(a.png, dpi=80)
 
 
 def main():
