@@ -338,19 +338,22 @@ def cmd_summarize(a):
         # sent, reply k-1 awaited), at most 2, which the bridge may have answered
         # after the sim stopped reading.
         rt = (mon or {}).get("exchange_round_trip_ms") or {}
-        if run is None or run.get("unanswered_exchanges") is None:
-            broken.append("no unanswered_exchanges in the run's summary")
-        elif rt.get("unanswered") is None:
+        in_flight_allowed = 0 if (run or {}).get("passed") else 2
+        if rt.get("unanswered") is None:
             broken.append("no exchange_round_trip_ms.unanswered in the monitor's summary")
         else:
-            sim_un = int(run["unanswered_exchanges"])
-            in_flight_allowed = 2 if not run.get("passed") else 0
             unanswered = int(rt["unanswered"]) + max(0, int(rt.get("pending_at_end") or 0) - in_flight_allowed)
-            out["unanswered_exchanges_sim"] = sim_un
             out["exchanges_seen_by_monitor"] = rt.get("count")
             if unanswered != 0:
                 broken.append(f"{unanswered} unanswered exchanges (the monitor: {rt.get('unanswered')} unanswered, "
                               f"{rt.get('pending_at_end')} pending at the end)")
+            if not rt.get("count"):
+                broken.append("the monitor saw no exchange at all")
+        if run is None or run.get("unanswered_exchanges") is None:
+            broken.append("no unanswered_exchanges in the run's summary")
+        else:
+            sim_un = int(run["unanswered_exchanges"])
+            out["unanswered_exchanges_sim"] = sim_un
             if sim_un > in_flight_allowed:
                 broken.append(f"the sim counts {sim_un} unanswered exchanges ({in_flight_allowed} may be in flight at a stop)")
             if run.get("cfd_lost"):
