@@ -266,6 +266,7 @@ def cmd_summarize(a):
             p["rss_mb_slope_per_h"] = None if b is None else round(b, 4)
             p["rss_mb_slope_se_per_h"] = None if se is None else round(se, 4)
             p["rss_mb_after_warmup_first"] = round(rss[after[0]], 2)
+            p["rss_mb_before_stop"] = round(rss[after[-1]], 2)
             # the second half alone: a high-water mark reached early flattens
             # here, a leak keeps its slope
             half = after[len(after) // 2:]
