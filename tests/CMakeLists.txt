@@ -46,6 +46,8 @@ endif()
 # Reference outputs of the whole product (needs every component).
 if(PILCFD_ENABLE_NET AND PILCFD_ENABLE_SIM AND PILCFD_ENABLE_CFD AND PILCFD_ENABLE_COCKPIT)
   add_subdirectory(regression)
+  # The soak bench's own tests (the whole topology again).
+  add_subdirectory(bench)
 endif()
 # The namespace lab: the coupled topology across hosts (needs the launcher,
 # the sim, the CFD and its bridge).
