@@ -529,11 +529,25 @@ int fly(const scenario::Scenario& sc, const std::filesystem::path& dir, const Pa
   auto summary_now = [&] {
     const double wall_s = std::chrono::duration<double>(wall.now() - t_start).count();
     nlohmann::json j = scenario::summary_json(run, wall_s, pacer.deadline_misses(), pace.text);
-    j.update(scenario::ship_figures_json(run, *out.figures()));
-    if (inflow) inflow->add_to_summary(j);
-    deck.add_to_summary(j);
+    // Every part after the flight's own figures is computed from what was
+    // flown: one that fails (a diverged flight's non-finite samples) is named
+    // in `summary_errors`, and the summary is still written with the rest.
+    nlohmann::json errors = nlohmann::json::array();
+    auto part = [&](const char* what, auto&& add) {
+      try {
+        add();
+      } catch (const std::exception& e) {
+        errors.push_back(std::string(what) + ": " + e.what());
+      }
+    };
+    part("ship figures", [&] { j.update(scenario::ship_figures_json(run, *out.figures())); });
+    part("coupling", [&] {
+      if (inflow) inflow->add_to_summary(j);
+    });
+    part("deck height", [&] { deck.add_to_summary(j); });
     j["faults"] = faults.to_json();
     j["process_cpu_s"] = {{"pilcfd-sim", process::cpu_seconds()}};
+    if (!errors.empty()) j["summary_errors"] = errors;
     return j;
   };
   try {

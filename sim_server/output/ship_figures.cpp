@@ -1,5 +1,6 @@
 #include "ship_figures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -63,11 +64,17 @@ nlohmann::json ShipFigures::to_json() const {
   nlohmann::json j;
   j["figures_window_s"] = window_s();
   static const char* const axes[4] = {"lateral", "longitudinal", "collective", "pedal"};
-  if (m_window.size() < k_min_samples) {
+  // Too short a window, or one holding a non-finite sample (a flight that
+  // diverged): no figure rather than a wrong one, and the reason.
+  const bool finite = std::all_of(m_window.begin(), m_window.end(), [](const Sample& x) {
+    return std::isfinite(x.thrust_N) && std::isfinite(x.gust_up_mps) && std::isfinite(x.roll_rate_radps) && x.controls_pct.allFinite();
+  });
+  if (m_window.size() < k_min_samples || !finite) {
     for (const char* k : {"thrust_fluctuation_pct", "gust_psd_0p2_2hz", "thrust_psd_0p2_2hz", "control_activity",
                           "roll_dominant_hz"}) {
       j[k] = nullptr;
     }
+    if (!finite) j["figures_error"] = "a non-finite sample in the window (the flight diverged)";
     return j;
   }
   std::vector<double> thrust, gust, roll;

@@ -1,4 +1,4 @@
-// Unit: the link emulator's impairment model (deploy/lab/linkem/impairment.hpp)
+// Unit: the link emulator's impairment model (deploy/lab/linkem/model/impairment.hpp)
 // alone, with its own seeded generator: the words it takes and refuses, the
 // delay's mean and spread for each distribution, independent and burst
 // (Gilbert-Elliott) loss against their expected fractions within binomial

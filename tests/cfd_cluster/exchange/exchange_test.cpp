@@ -243,9 +243,15 @@ TEST(Exchange, Float32FormPacksAndChecksAsTheDoubleForm) {
   e = w;
   e.cylinder.axis = {0.0, 0.1, 1.0};
   same_refusal(e, "not a unit vector");
+  // Too many points: the float32 form's check refuses them, and the double
+  // form cannot even be made from those header words (unpack_header refuses
+  // counts above the limits before it sizes anything).
   e = w;
   e.queries.resize(3 * 300'000);
-  same_refusal(e, "too many query points");
+  const auto too_many = check_exchange(e, dt);
+  ASSERT_TRUE(too_many.has_value());
+  EXPECT_NE(too_many->find("too many query points"), std::string::npos) << *too_many;
+  EXPECT_THROW(widened(e), std::runtime_error);
   // Arrays that do not match the header's counts are refused, not read past.
   Exchange short_of = x;
   EXPECT_THROW(widen_points(std::vector<float>(6 * 299), w.queries, short_of), std::invalid_argument);

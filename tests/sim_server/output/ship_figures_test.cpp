@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 
 #include "fdm/aircraft/aircraft_config.hpp"
@@ -92,6 +93,38 @@ TEST(ShipFigures, NoFreeFlightGivesNullFigures) {
   EXPECT_EQ(j["figures_window_s"].get<double>(), 0.0);
   EXPECT_TRUE(j["thrust_fluctuation_pct"].is_null());
   EXPECT_TRUE(j["control_activity"].is_null());
+}
+
+// A flight that diverged: a non-finite sample in the window gives no
+// figure and the reason, instead of an exception that would leave the run
+// without a summary.json (the soak found it: welch_psd refuses NaN).
+TEST(ShipFigures, ANonFiniteSampleInTheWindowGivesNullFiguresAndTheReason) {
+  ShipFigures f(k_dt, k_hub_body);
+  for (int i = 1; i <= 800; ++i) {
+    StepRecord r = record(i * k_dt, true);
+    r.thrust_N = 70000.0;
+    r.controls_pct = Eigen::Vector4d(50.0, 48.0, 45.0, 35.0);
+    if (i == 700) r.rates_radps.x() = std::numeric_limits<double>::quiet_NaN();
+    f.observe(r);
+  }
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = f.to_json());
+  for (const char* k : {"thrust_fluctuation_pct", "gust_psd_0p2_2hz", "thrust_psd_0p2_2hz", "control_activity",
+                        "roll_dominant_hz"}) {
+    EXPECT_TRUE(j[k].is_null()) << k;
+  }
+  ASSERT_TRUE(j.contains("figures_error"));
+  EXPECT_NE(j["figures_error"].get<std::string>().find("non-finite"), std::string::npos);
+  // The same window without the NaN has its figures.
+  ShipFigures g(k_dt, k_hub_body);
+  for (int i = 1; i <= 800; ++i) {
+    StepRecord r = record(i * k_dt, true);
+    r.thrust_N = 70000.0;
+    r.controls_pct = Eigen::Vector4d(50.0, 48.0, 45.0, 35.0);
+    g.observe(r);
+  }
+  EXPECT_NEAR(g.to_json()["thrust_fluctuation_pct"].get<double>(), 0.0, 1e-9);
+  EXPECT_FALSE(g.to_json().contains("figures_error"));
 }
 
 TEST(ShipFigures, AirwakeWindOverTheDeckIsPositiveFromStarboard) {
