@@ -16,10 +16,19 @@
 # the sim and the bridge; an iox-roudi with deploy/cyclonedds/roudi.toml is
 # started for the sitting, or one already running used). --profile also
 # runs each variant's bridge once under `perf record -e cpu-clock` (the long
-# scenario) and prints the top of its profile.
+# scenario) and prints the top of its profile. --wakeups also runs each
+# variant's bridge once (the long scenario) under
+# bench/bridge_cost_wakeups.sh and prints each of its threads' context
+# switches (voluntary: wake-ups from a sleep; involuntary: preemptions) per
+# exchange. --bridge-config FILE adds a variant "cfg": the new build with
+# the bridge alone on the Cyclone configuration FILE (CYCLONEDDS_URI for
+# the bridge's process only, through a --cfd-command line; the sim on the
+# embedded one as in "new"), e.g. a copy of deploy/cyclonedds/loopback.xml
+# with an Internal setting changed.
 #
 #   bash bench/bridge_cost.sh [--base-rev REV] [--base-src DIR] [--rounds N] [--long-s S]
-#                             [--work DIR] [--shm] [--profile] [--no-build] [-j N]
+#                             [--work DIR] [--shm] [--profile] [--wakeups]
+#                             [--bridge-config FILE] [--no-build] [-j N]
 # --base-rev: the revision measured as "base" (default 6a3f902, main before
 #   the float32 exchange); its source is exported with `git archive` into
 #   WORK/base-src unless --base-src names a checkout of it. Each source is
@@ -35,6 +44,8 @@ ROUNDS=3
 LONG_S=8
 WORK="build/bridge_cost"
 PROFILE=0
+WAKEUPS=0
+BRIDGE_CFG=""
 SHM=0
 BUILD=1
 JOBS=2
@@ -49,10 +60,12 @@ while [[ $# -gt 0 ]]; do
     --long-s) LONG_S="${2:?}"; shift 2 ;;
     --work) WORK="${2:?}"; shift 2 ;;
     --profile) PROFILE=1; shift ;;
+    --wakeups) WAKEUPS=1; shift ;;
+    --bridge-config) BRIDGE_CFG="${2:?}"; shift 2 ;;
     --shm) SHM=1; shift ;;
     --no-build) BUILD=0; shift ;;
     -j) JOBS="${2:?}"; shift 2 ;;
-    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,37p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -62,6 +75,10 @@ cd "$REPO"
 [[ "$JOBS" =~ ^[1-9][0-9]*$ ]] || die "-j must be a positive integer (got '$JOBS')"
 [[ -x "$PY" ]] || die "$PY not found (Debian's python3 with numpy)"
 if [[ "$PROFILE" == 1 ]] && ! command -v perf >/dev/null; then die "--profile needs perf"; fi
+if [[ -n "$BRIDGE_CFG" ]]; then
+  [[ -r "$BRIDGE_CFG" ]] || die "--bridge-config: '$BRIDGE_CFG' cannot be read"
+  BRIDGE_CFG="$(cd "$(dirname "$BRIDGE_CFG")" && pwd)/$(basename "$BRIDGE_CFG")"
+fi
 mkdir -p "$WORK"
 WORK="$(cd "$WORK" && pwd)"
 
@@ -131,10 +148,23 @@ if [[ "$SHM" == 1 ]]; then
   fi
 fi
 
+[[ -n "$BRIDGE_CFG" ]] && VARIANTS="$VARIANTS cfg"
+
 # ---- the runs --------------------------------------------------------------
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 DOMAIN=$(( 10 + ($$ % 150) ))
 src_of() { if [[ "$1" == base ]]; then echo "$BASE_SRC"; else echo "$REPO"; fi; }
+# What goes before the bridge's executable in a variant's mpirun line.
+bridge_env() { if [[ "$1" == cfg ]]; then echo "env CYCLONEDDS_URI=file://$BRIDGE_CFG"; fi; }
+if [[ -n "$BRIDGE_CFG" ]]; then
+  cat > "$WORK/cfd-cfg.sh" <<EOF
+#!/usr/bin/env bash
+# the CFD side with the bridge on $BRIDGE_CFG (bench/bridge_cost.sh --bridge-config); gets --case F --out D
+exec mpirun --oversubscribe -np 1 $(bridge_env cfg) "$REPO/build/release/cfd_cluster/pilcfd-cfd-bridge" "\$@" \\
+  : -np 2 "$REPO/build/release/cfd_cluster/pilcfd-cfd-solver" "\$@"
+EOF
+  chmod +x "$WORK/cfd-cfg.sh"
+fi
 run_one() {  # variant scenario dir [launcher options]
   local variant="$1" scen="$2" dir="$3" src
   shift 3
@@ -142,6 +172,7 @@ run_one() {  # variant scenario dir [launcher options]
   # base and new: the embedded loopback configuration; shm: shm-local.xml
   local dds=(-u CYCLONEDDS_URI)
   [[ "$variant" == shm ]] && dds=("CYCLONEDDS_URI=file://$REPO/deploy/cyclonedds/shm-local.xml")
+  [[ "$variant" == cfg && $# -eq 0 ]] && set -- --cfd-command "$WORK/cfd-cfg.sh"
   rm -rf "$dir"
   DOMAIN=$(( DOMAIN + 1 ))
   if ! env "${dds[@]}" PILCFD_DDS_DOMAIN=$DOMAIN "$src/build/release/sim_server/launcher/pilcfd" run "$scen" --out "$dir" \
@@ -171,7 +202,7 @@ if [[ "$PROFILE" == 1 ]]; then
     cat > "$wrapper" <<EOF
 #!/usr/bin/env bash
 # the CFD side with the bridge under perf (bench/bridge_cost.sh --profile); gets --case F --out D
-exec mpirun --oversubscribe -np 1 perf record -q -e cpu-clock -g -o "$WORK/perf-$v.data" \
+exec mpirun --oversubscribe -np 1 $(bridge_env "$v") perf record -q -e cpu-clock -g -o "$WORK/perf-$v.data" \
   "$src/build/release/cfd_cluster/pilcfd-cfd-bridge" "\$@" : -np 2 "$src/build/release/cfd_cluster/pilcfd-cfd-solver" "\$@"
 EOF
     chmod +x "$wrapper"
@@ -181,6 +212,25 @@ EOF
     perf report -i "$WORK/perf-$v.data" --stdio --no-children -g none --sort dso 2>/dev/null | grep -v '^#' | grep '%' | head -12 > "$WORK/perf-$v-dso.txt" || true
     echo "== $v bridge: CPU samples by library =="; cat "$WORK/perf-$v-dso.txt"
     echo "== $v bridge: top functions =="; head -25 "$WORK/perf-$v.txt"
+  done
+fi
+
+# ---- the wake-ups ----------------------------------------------------------
+if [[ "$WAKEUPS" == 1 ]]; then
+  for v in $VARIANTS; do
+    src="$(src_of "$v")"
+    wrapper="$WORK/wakeups-$v.sh"
+    cat > "$wrapper" <<EOF
+#!/usr/bin/env bash
+# the CFD side with the bridge's threads sampled (bench/bridge_cost.sh --wakeups); gets --case F --out D
+exec mpirun --oversubscribe -np 1 $(bridge_env "$v") bash "$REPO/bench/bridge_cost_wakeups.sh" "$WORK/wakeups-$v.txt" \\
+  "$src/build/release/cfd_cluster/pilcfd-cfd-bridge" "\$@" : -np 2 "$src/build/release/cfd_cluster/pilcfd-cfd-solver" "\$@"
+EOF
+    chmod +x "$wrapper"
+    rm -f "$WORK/wakeups-$v.txt"
+    echo "bridge_cost.sh: wake-ups: $v"
+    run_one "$v" "$LONG" "$WORK/runs/$v-wakeups" --cfd-command "$wrapper"
+    "$PY" "$REPO/bench/bridge_cost_report.py" --wakeups "$WORK/wakeups-$v.txt" "$WORK/runs/$v-wakeups/cfd/cfd_bridge.json" "$v"
   done
 fi
 

@@ -3,6 +3,12 @@
 second, each variant against the base, from the runs' summary.json files.
 
     bridge_cost_report.py RUNS ROUNDS SHORT_S LONG_S OUT.json base VARIANT...
+    bridge_cost_report.py --wakeups SNAPSHOT CFD_BRIDGE.json VARIANT
+
+The second form prints the context switches per exchange of each of the
+bridge's threads from bench/bridge_cost_wakeups.sh's snapshots (lines
+"TID NAME VOLUNTARY INVOLUNTARY", the last of each TID counts) and the
+run's cfd_bridge.json.
 
 RUNS holds <variant>-<short|long>-<round>/summary.json. mpirun's own CPU is
 the launcher's figure for the CFD child (its rusage with every process it
@@ -36,7 +42,31 @@ def stats(xs):
     return m, sd
 
 
+def wakeups(snap, report, variant):
+    n = json.loads(pathlib.Path(report).read_text())["exchanges"]
+    last = {}
+    for line in pathlib.Path(snap).read_text().splitlines():
+        f = line.split()
+        if len(f) >= 4:
+            last[f[0]] = (" ".join(f[1:-2]), int(f[-2]), int(f[-1]))
+    by = {}
+    for name, vol, inv in last.values():
+        a = by.setdefault(name, [0, 0, 0])
+        a[0] += 1
+        a[1] += vol
+        a[2] += inv
+    print(f"== {variant} bridge: context switches per exchange ({n} exchanges, start-up included) ==")
+    print(f"{'thread':<20} {'threads':>7} {'voluntary':>10} {'involuntary':>12}")
+    for name, (k, vol, inv) in sorted(by.items(), key=lambda kv: -kv[1][1]):
+        print(f"{name:<20} {k:>7} {vol / n:>10.2f} {inv / n:>12.2f}")
+    tot = [sum(a[i] for a in by.values()) for i in range(3)]
+    print(f"{'all':<20} {tot[0]:>7} {tot[1] / n:>10.2f} {tot[2] / n:>12.2f}")
+
+
 def main():
+    if sys.argv[1:2] == ["--wakeups"]:
+        wakeups(*sys.argv[2:5])
+        return 0
     runs = pathlib.Path(sys.argv[1])
     rounds, short_s, long_s = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
     out = pathlib.Path(sys.argv[5])
