@@ -115,22 +115,32 @@ class Bridge {
   }
 
  private:
-  // Step 1's sleep on the waitset (it wakes at once for DDS data): idle,
-  // 50 ms (the stop signals and timeouts are seen within it); with the
-  // solver, until about when its reply is due (0.8 of the recent exchanges'
-  // median wall time), then polls of the MPI requests, 0.5 ms apart at
-  // first and further apart the later the reply is (a quarter of the time
-  // past due, at most 2 ms). Each poll is a wake-up and an MPI progress
-  // call, so the bridge neither polls through the whole step nor at a fixed
-  // high rate through a slow one (docs/cfd_bridge.md, "No spinning").
+  // Step 1's sleep on the waitset (it wakes at once for DDS data). Idle,
+  // 50 ms (the stop signals and timeouts are seen within it). With the
+  // solver, until the next of the times its reply may come at, from the
+  // last 16 exchanges (m_due_window): the quartiles, the 90th percentile
+  // and the longest, at least 0.5 ms apart; past all of them, a quarter of
+  // the time since the send again and again. One wake-up and one MPI
+  // progress call at each: most replies are seen at the first or second;
+  // where they cluster the points are close (a reply is seen soon after it
+  // came); a slow one costs a few wake-ups, not one every 2 ms
+  // (docs/cfd_bridge.md, "No spinning").
   net::Nanoseconds wait_time() const {
     if (m_flight.empty()) return 50ms;
-    const auto since = std::chrono::steady_clock::now() - m_flight.front().sent_at;
-    const std::size_t n = std::min<std::size_t>(m_recent_wall_s.size(), 9);
-    const double due_s = n ? 0.8 * stats::percentile(std::vector<double>(m_recent_wall_s.end() - static_cast<std::ptrdiff_t>(n), m_recent_wall_s.end()), 0.5) : 0.0;
-    const auto left = std::chrono::duration_cast<net::Nanoseconds>(std::chrono::duration<double>(due_s) - since);
-    if (left > 500us) return std::min<net::Nanoseconds>(left, 50ms);
-    return std::clamp<net::Nanoseconds>(-left / 4, 500us, 2ms);
+    using Seconds = std::chrono::duration<double>;
+    const double since_s = Seconds(std::chrono::steady_clock::now() - m_flight.front().sent_at).count();
+    constexpr double k_min_gap_s = 0.5e-3;
+    double next_s = 0.0;
+    for (const double q : {0.25, 0.5, 0.75, 0.9, 1.0}) {
+      if (m_due_window.empty()) break;
+      const double t = m_due_window[stats::nearest_rank_index(m_due_window.size(), q)];
+      if (t >= since_s + k_min_gap_s) {
+        next_s = t;
+        break;
+      }
+    }
+    if (next_s == 0.0) next_s = since_s + std::max(k_min_gap_s, since_s / 4);
+    return std::min<net::Nanoseconds>(std::chrono::duration_cast<net::Nanoseconds>(Seconds(next_s - since_s)), 50ms);
   }
 
   void take_commands(std::string& stop_reason) {
@@ -246,8 +256,8 @@ class Bridge {
     }
     const InFlight f = m_flight.front();
     m_flight.pop_front();
-    m_recent_wall_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - f.sent_at).count());
-    if (m_recent_wall_s.size() > 64) m_recent_wall_s.erase(m_recent_wall_s.begin(), m_recent_wall_s.end() - 9);
+    if (m_published > 0) note_reply_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - f.sent_at).count(),
+                                         static_cast<double>(r.wall_ns) * 1e-9);
     m_cfd_time_ns = r.cfd_time_ns;
     pilcfd_msg_FlowStatus status = pilcfd_msg_FLOW_OK;
     if (r.status == ReplyStatus::degraded) status = pilcfd_msg_FLOW_DEGRADED;
@@ -279,6 +289,27 @@ class Bridge {
     m_telemetry.set_rejected(m_sources.counters().rejected + m_commands.counters().rejected);
     m_telemetry.set_rejections(by_reason);
     m_telemetry.set_counter("rotor_sources_refused_by_check", m_check_refused);
+  }
+
+  // When wait_time() expects replies. The time from the send to when the
+  // bridge saw a reply is only an upper bound of when it came (it may have
+  // waited at the bridge), and predicting from it would feed each late
+  // sighting into the next wait; the solver's own wall time for the
+  // exchange is a lower bound. The prediction is the solver's time plus
+  // half the smallest transfer time seen lately (seen time less solver
+  // time, over the last 16): it sits between the bounds, and a sighting
+  // made late by a wait that was too long cannot lengthen the next ones
+  // by more than half of it. The first exchange (the solver's set-up)
+  // is left out.
+  void note_reply_time(double seen_s, double solver_s) {
+    m_recent.push_back({seen_s, solver_s});
+    if (m_recent.size() > 16) m_recent.pop_front();
+    double transfer_s = seen_s - solver_s;
+    for (const auto& [seen, solver] : m_recent) transfer_s = std::min(transfer_s, seen - solver);
+    transfer_s = std::max(transfer_s, 0.0);
+    m_due_window.clear();
+    for (const auto& [seen, solver] : m_recent) m_due_window.push_back(solver + 0.5 * transfer_s);
+    std::sort(m_due_window.begin(), m_due_window.end());
   }
 
   int finish(const std::string& reason, bool solver_lost) {
@@ -378,7 +409,8 @@ class Bridge {
   std::int64_t m_scheduled_ns = 0;  // CFD time at the end of everything forwarded to the solver
   std::vector<msg::Vec3f> m_last_velocity;  // the last velocities from the solver
   std::vector<double> m_step_wall;
-  std::vector<double> m_recent_wall_s;  // send to reply, the last exchanges
+  std::deque<std::pair<double, double>> m_recent;  // the last 16 exchanges: send to reply seen, the solver's wall time (s)
+  std::vector<double> m_due_window;                // when their replies were due by note_reply_time, sorted (wait_time)
   double m_wall_s = 0.0, m_advanced_s = 0.0, m_force_outside_N = 0.0;
   long long m_steps = 0, m_cycles = 0;
   std::vector<std::string> m_faults;
