@@ -245,7 +245,15 @@ TEST(Exchange, Float32FormPacksAndChecksAsTheDoubleForm) {
   same_refusal(e, "not a unit vector");
   e = w;
   e.queries.resize(3 * 300'000);
-  same_refusal(e, "too many query points");
+  // Too many points: the float32 form's check says so; the double form's
+  // header with that count is refused by unpack_header before anything is
+  // sized, so there is no double form to compare.
+  {
+    const auto from_wire = check_exchange(e, dt);
+    ASSERT_TRUE(from_wire.has_value());
+    EXPECT_NE(from_wire->find("too many query points"), std::string::npos) << *from_wire;
+    EXPECT_THROW(widened(e), std::runtime_error);
+  }
   // Arrays that do not match the header's counts are refused, not read past.
   Exchange short_of = x;
   EXPECT_THROW(widen_points(std::vector<float>(6 * 299), w.queries, short_of), std::invalid_argument);
