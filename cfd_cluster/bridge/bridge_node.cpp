@@ -120,11 +120,13 @@ class Bridge {
   // solver, until the next of the times its reply may come at, from the
   // last 16 exchanges (m_due_window): the quartiles, the 90th percentile
   // and the longest, at least 0.5 ms apart; past all of them, a quarter of
-  // the time since the send again and again. One wake-up and one MPI
-  // progress call at each: most replies are seen at the first or second;
-  // where they cluster the points are close (a reply is seen soon after it
-  // came); a slow one costs a few wake-ups, not one every 2 ms
-  // (docs/cfd_bridge.md, "No spinning").
+  // the time since the send again and again; and past the first, never
+  // more than a tenth of the time since the send (and at least 0.5 ms)
+  // apart, so that a reply is seen at most about 10 % after it came (the
+  // quartiles alone left replies about 1.5 ms late in the smoke case, and
+  // the solver ranks and the sim waited the longer). One wake-up and one
+  // MPI progress call at each: a slow reply costs a few wake-ups, not one
+  // every 2 ms (docs/cfd_bridge.md, "No spinning").
   net::Nanoseconds wait_time() const {
     if (m_flight.empty()) return 50ms;
     using Seconds = std::chrono::duration<double>;
@@ -140,6 +142,8 @@ class Bridge {
       }
     }
     if (next_s == 0.0) next_s = since_s + std::max(k_min_gap_s, since_s / 4);
+    if (!m_due_window.empty() && since_s >= m_due_window.front())
+      next_s = std::min(next_s, since_s + std::max(k_min_gap_s, 0.1 * since_s));
     return std::min<net::Nanoseconds>(std::chrono::duration_cast<net::Nanoseconds>(Seconds(next_s - since_s)), 50ms);
   }
 
