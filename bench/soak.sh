@@ -11,7 +11,9 @@
 #   bash bench/soak.sh coupled|piloted --duration-s S [--out DIR] [--build DIR]
 #        [--period-s P] [--warmup-s W] [--nice N] [--rss-slope-max-mb-per-h X]
 #        [--fds-spread-max N] [--threads-spread-max N] [--lab NAME]
-# coupled: scenarios/soak_coupled_smoke.toml through `pilcfd run` (the sim,
+#        [--scenario FILE]
+# coupled: scenarios/soak_coupled_smoke.toml (or --scenario FILE, a coupled
+#   lockstep scenario such as scenarios/soak_coupled_wide.toml) through `pilcfd run` (the sim,
 #   mpirun, the bridge, 2 solver ranks; lockstep) under `nice -n N` (default 10),
 #   with pilcfd-monitor beside it; stopped by SIGINT at the duration.
 # piloted: scenarios/soak_piloted_hover.toml at realtime pacing, flown by
@@ -35,12 +37,13 @@ WARMUP=""
 NICE=10
 BOUNDS=()
 LAB=""
+SCENARIO_ARG=""
 PASS=("$@")  # the arguments again, less --lab, for the run inside the lab
 die() { echo "soak.sh: error: $*" >&2; exit 2; }
 [[ $# -ge 1 ]] || die "give the scenario: coupled or piloted (see --help)"
 case "$1" in
   coupled|piloted) KIND="$1"; shift ;;
-  -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
   *) die "unknown scenario '$1': coupled or piloted" ;;
 esac
 isnum() { [[ "$1" =~ ^[0-9]+([.][0-9]+)?$ ]]; }
@@ -53,10 +56,11 @@ while [[ $# -gt 0 ]]; do
     --warmup-s) WARMUP="${2:?}"; shift 2 ;;
     --nice) NICE="${2:?}"; shift 2 ;;
     --lab) LAB="${2:?}"; shift 2 ;;
+    --scenario) SCENARIO_ARG="${2:?}"; shift 2 ;;
     --rss-slope-max-mb-per-h|--fds-spread-max|--threads-spread-max)
       isnum "${2:-}" || die "$1 must be a non-negative number"
       BOUNDS+=("$1" "$2"); shift 2 ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -68,6 +72,11 @@ isnum "$PERIOD" && $PY -c "import sys; sys.exit(0 if 0.5 <= $PERIOD <= 60 else 1
 isnum "$WARMUP" && $PY -c "import sys; sys.exit(0 if 0 <= $WARMUP <= $DURATION / 2 else 1)" || die "--warmup-s must be 0..$((DURATION / 2)) (half the duration)"
 [[ "$NICE" =~ ^[0-9]+$ && "$NICE" -le 19 ]] || die "--nice must be 0..19"
 [[ -n "$OUT" ]] || OUT="$REPO/build/bench/soak_$KIND"
+if [[ -n "$SCENARIO_ARG" ]]; then
+  [[ "$KIND" == coupled ]] || die "--scenario is for the coupled soak only"
+  [[ -f "$SCENARIO_ARG" ]] || die "--scenario: $SCENARIO_ARG is not a file"
+  SCENARIO_ARG="$(cd "$(dirname "$SCENARIO_ARG")" && pwd)/$(basename "$SCENARIO_ARG")"
+fi
 INTERVAL=$($PY -c "print(max(5, min(60, $DURATION / 20)))")
 
 SIM="$BUILD/sim_server/app/pilcfd-sim"
@@ -127,7 +136,7 @@ NICE_CMD=()
 STOP_SIGNAL=SIGINT
 [[ "$KIND" == coupled ]] && STOP_SIGNAL="SIGINT|SIGTERM"  # pilcfd run relays a first SIGINT to the sim as SIGTERM
 if [[ "$KIND" == coupled ]]; then
-  SCENARIO="$REPO/scenarios/soak_coupled_smoke.toml"
+  SCENARIO="${SCENARIO_ARG:-$REPO/scenarios/soak_coupled_smoke.toml}"
   NICE_CMD=(nice -n "$NICE")
   "${NICE_CMD[@]}" "$MONITOR" --quiet --csv "$OUT/monitor.csv" --csv-period-s 1 --json-summary "$OUT/monitor.json" \
     >"$OUT/monitor.log" 2>&1 &

@@ -128,6 +128,13 @@ def test_run(kind, source, build):
     with tempfile.TemporaryDirectory(prefix="pilcfd-soak-") as tmp:
         out = os.path.join(tmp, "soak")
         duration = 30 if kind == "coupled" else 20
+        # --scenario: a file that is not there, or any file for the piloted
+        # soak, is refused with exit 2 before anything starts
+        bad = os.path.join(tmp, "missing.toml") if kind == "coupled" else os.path.join(source, "scenarios", "soak_coupled_wide.toml")
+        r = subprocess.run(["bash", os.path.join(source, "bench", "soak.sh"), kind, "--duration-s", str(duration),
+                            "--scenario", bad, "--out", out, "--build", build], capture_output=True, text=True, timeout=30)
+        check(r.returncode == 2 and "--scenario" in r.stderr and not os.path.exists(out),
+              f"a bad --scenario refused (exit {r.returncode}: {r.stderr.strip()})")
         # a short run's RSS is still settling (allocations of the first
         # minutes): the slope bound of the hour is not this test's
         cmd = ["bash", os.path.join(source, "bench", "soak.sh"), kind, "--duration-s", str(duration), "--period-s", "1",
