@@ -360,12 +360,14 @@ bool none_left(const std::string& out) {
   return true;
 }
 
+// Paced to the wall clock: in lockstep an idle machine flies the 3 s smoke
+// flight in about 1 s, and the stop could come after the run had ended.
 TEST_F(NamespaceLab, ARunStoppedMidWayLeavesNoNamespaceAndNoProcess) {
   {  // a SIGTERM to the script: the launcher stops the run, the lab goes
     const std::string out = out_dir("term");
     setenv("PILCFD_LAB", lab("b").c_str(), 1);
     pilcfd::test::PeerProcess script(
-        "/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+        "/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots", "--pace", "realtime"});
     const StopsTheScriptOnExit stops{script};
     ASSERT_TRUE(wait_until_flying(out, script)) << script.output();
     script.send_signal(SIGTERM);
@@ -382,7 +384,7 @@ TEST_F(NamespaceLab, ARunStoppedMidWayLeavesNoNamespaceAndNoProcess) {
     const std::string out = out_dir("kill");
     setenv("PILCFD_LAB", lab("c").c_str(), 1);
     pilcfd::test::PeerProcess script(
-        "/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots"});
+        "/bin/sh", {"-c", "exec \"$0\" \"$@\" 2>&1", k_run_lab, k_scenario, "--out", out, "--no-plots", "--pace", "realtime"});
     const StopsTheScriptOnExit stops{script};
     ASSERT_TRUE(wait_until_flying(out, script)) << script.output();
     pid_t launcher = -1;
